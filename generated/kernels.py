@@ -70,10 +70,12 @@ def section_moments(ri, Ri, rj, Rj):
 def _layout(values, layout, out, shape):
     """Lay the group values out by position: one np.take over [values, -values, 0].
 
-    Raises FloatingPointError if a value is not finite (overflow).
+    Raises FloatingPointError("non-finite matrix entries", k) if a value of
+    element k (the first such) is not finite (overflow).
     """
     if not np.isfinite(values).all():
-        raise FloatingPointError("non-finite matrix entries")
+        first = int(np.flatnonzero(~np.isfinite(values).all(axis=0))[0])
+        raise FloatingPointError("non-finite matrix entries", first)
     groups, n = values.shape
     signed = np.empty((n, 2 * groups + 1))
     signed[:, :groups] = values.T

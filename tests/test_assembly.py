@@ -130,3 +130,19 @@ def test_bad_input():
         assemble_chain(_cones(2), MATERIAL, names=("Qc",))
     with pytest.raises(ValueError, match="chunk"):
         assemble_chain(_cones(2), MATERIAL, chunk=0)
+
+
+def test_bad_arguments_are_clean_errors():
+    from conegen.element import InvalidInputType
+
+    with pytest.raises(InvalidInputType, match="names: expected a tuple"):
+        assemble_chain(_cones(2), MATERIAL, names="KB")
+    with pytest.raises(InvalidInputType, match="names: expected matrix names"):
+        assemble_chain(_cones(2), MATERIAL, names=(["KB"],))
+    for chunk in ("10", None, 2.5):
+        with pytest.raises(InvalidInputType, match="chunk"):
+            assemble_chain(_cones(2), MATERIAL, chunk=chunk)
+    with pytest.raises(ValueError, match="at least one element"):
+        assemble_chain(_cones(2)[[]], MATERIAL)
+    with pytest.raises(InvalidInputType, match="cones"):
+        assemble_chain("cones", MATERIAL)

@@ -190,8 +190,12 @@ def test_rotating_frame_is_the_fixed_frame_transformed():
     rotating-frame residual (no damping: eta = 0), at a random time."""
     m = matrices(batch_cones(1))
     spin, t = 313.0, 0.0123
-    fixed = {k: v[0] for k, v in element_equations(m, spin, frame="fixed").items()}
-    rot = {k: v[0] for k, v in element_equations(m, spin, frame="rotating").items()}
+    fixed_eq = element_equations(m, spin, frame="fixed")
+    rot_eq = element_equations(m, spin, frame="rotating")
+    assert fixed_eq.forcing_frequency == spin and rot_eq.forcing_frequency == 0.0
+    fixed = {k: getattr(fixed_eq, k)[0] for k in ("M", "C", "K", "Fc", "Fs")}
+    rot = {k: getattr(rot_eq, k)[0] for k in ("M", "C", "K", "Fc", "Fs")}
+    assert not rot["Fs"].any()
     rng = np.random.default_rng(5)
     p, dp, ddp = rng.normal(size=(3, 12))
     R, N = _rotation(spin * t), QUARTER
@@ -200,7 +204,7 @@ def test_rotating_frame_is_the_fixed_frame_transformed():
     ddq = R @ (ddp + 2 * spin * N @ dp + spin**2 * N @ N @ p)
     residual_fixed = (fixed["M"] @ ddq + fixed["C"] @ dq + fixed["K"] @ q
                       - fixed["Fc"] * np.cos(spin * t) - fixed["Fs"] * np.sin(spin * t))
-    residual_rot = rot["M"] @ ddp + rot["C"] @ dp + rot["K"] @ p - rot["F"]
+    residual_rot = rot["M"] @ ddp + rot["C"] @ dp + rot["K"] @ p - rot["Fc"]
     np.testing.assert_allclose(residual_fixed, R @ residual_rot,
                                atol=1e-9 * np.abs(residual_fixed).max())
 
@@ -209,10 +213,10 @@ def test_element_equations_fixed_frame():
     m = matrices(batch_cones(2))
     spin = 50.0
     eq = element_equations(m, spin, eta_v=1e-4)
-    np.testing.assert_array_equal(eq["M"], m["MT"] + m["MR"])
-    np.testing.assert_allclose(eq["C"], 1e-4 * (m["KB"] + m["KS"]) - spin * m["G"])
-    np.testing.assert_allclose(eq["K"], m["KB"] + m["KS"] + m["KA"] - 1e-4 * spin * m["KC"])
-    np.testing.assert_allclose(eq["Fs"], spin**2 * m["Qs"])
+    np.testing.assert_array_equal(eq.M, m["MT"] + m["MR"])
+    np.testing.assert_allclose(eq.C, 1e-4 * (m["KB"] + m["KS"]) - spin * m["G"])
+    np.testing.assert_allclose(eq.K, m["KB"] + m["KS"] + m["KA"] - 1e-4 * spin * m["KC"])
+    np.testing.assert_allclose(eq.Fs, spin**2 * m["Qs"])
     with pytest.raises(ValueError, match="whirl"):
         element_equations(m, spin, eta_h=0.01)
     with pytest.raises(ValueError, match="frame"):
@@ -307,4 +311,4 @@ def test_rotating_frame_damping_is_coriolis_plus_internal_damping() -> None:
     rotating = element_equations(m, spin, eta_v=eta, frame="rotating")
     expected = spin * m["MTC"] + eta * (m["KB"] + m["KS"])
     scale = np.abs(expected).max()
-    assert np.abs(rotating["C"] - expected).max() <= 1e-13 * scale
+    assert np.abs(rotating.C - expected).max() <= 1e-13 * scale

@@ -48,7 +48,8 @@ from functools import lru_cache
 import numpy as np
 import scipy.sparse as sps
 
-from .element import MATRIX_NAMES, Cone, Material, element_matrices, iter_element_matrices
+from .element import (MATRIX_NAMES, Cone, InvalidInputType, Material, chunk_size, element_matrices,
+                      iter_element_matrices)
 
 __all__ = ["assemble_chain", "LOCAL_TO_GLOBAL_OFFSET", "NODE_DOFS", "element_pattern"]
 
@@ -62,7 +63,7 @@ _ASSEMBLED = MATRIX_NAMES + ("KC",)
 @lru_cache(maxsize=None)
 def element_pattern(name: str) -> tuple[tuple[int, int], ...]:
     """Structural nonzero (row, col) positions of one element matrix, paper order."""
-    if name not in _ASSEMBLED:
+    if not isinstance(name, str) or name not in _ASSEMBLED:
         raise ValueError(f"names: {name!r} is not a matrix (expected one of {_ASSEMBLED})")
     probe = Cone([0.011, 0.004], [0.037, 0.052], [0.023, 0.0], [0.029, 0.041], [0.31, 0.17])
     material = Material(2.07e11, 7.9e10, 7.8e3, 0.83)
@@ -182,14 +183,19 @@ def assemble_chain(cones: Cone, material: Material,
     O(chunk x 144) doubles, never N x 144.
     """
     if not isinstance(cones, Cone):
-        raise ValueError("cones: expected a conegen.Cone")
-    names = tuple(names)
+        raise InvalidInputType(f"cones: expected a conegen.Cone, got {type(cones).__name__}")
+    if isinstance(names, str) or not isinstance(names, (tuple, list)):
+        raise InvalidInputType(f"names: expected a tuple of matrix names such as ('KB',), got {names!r}")
+    if not all(isinstance(name, str) for name in names):
+        raise InvalidInputType(f"names: expected matrix names (strings), got {names!r}")
+    names = tuple(dict.fromkeys(names))
     if not names:
         raise ValueError("names: expected at least one matrix name")
+    if cones.n == 0:
+        raise ValueError("cones: a chain needs at least one element")
     for name in names:
         element_pattern(name)  # validates the name
-    if chunk < 1:
-        raise ValueError("chunk: must be >= 1")
+    chunk = chunk_size(chunk)
     n = cones.n
     layouts = {name: _Layout(name, n) for name in names}
     data = {name: np.zeros(lay.nnz) for name, lay in layouts.items()}

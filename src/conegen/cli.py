@@ -1,7 +1,8 @@
-"""Command line: ``conegen audit`` and ``conegen report``.
+"""Command line of conegen.
 
-Errors in the input are reported in one line on stderr with exit status 2; no
-traceback reaches the user.
+Commands: ``element`` (the matrices of one cone), ``audit`` (the printed appendix
+against the derivation), ``report`` (the run report). Errors in the input are
+reported in one line on stderr with exit status 2; no traceback reaches the user.
 """
 
 from __future__ import annotations
@@ -11,7 +12,9 @@ import json
 import sys
 from pathlib import Path
 
+from . import __version__
 from .audit import run_audit
+from .backend import BackendUnavailable
 from .element import Cone, Material, element_matrices
 from .report import audit_markdown, run_report
 
@@ -75,7 +78,10 @@ def _element(args: argparse.Namespace) -> int:
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with bad values reported as one line and exit status 2."""
+    """argparse with bad values reported as one line and exit status 2, and no abbreviations."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, allow_abbrev=False, **kwargs)
 
     def error(self, message: str) -> None:  # noqa: D401 - argparse API
         self.exit(2, f"{self.prog}: {message}\n")
@@ -88,10 +94,20 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from error
 
 
+DESCRIPTION = """\
+Derive, audit and evaluate the conical Timoshenko rotor element of Greenhill,
+Bickford & Nelson (1985). Run 'conegen COMMAND --help' for the options of a
+command. Bad input exits with status 2 and a one-line message naming the field."""
+
+
 def parser() -> argparse.ArgumentParser:
-    top = _Parser(prog="conegen", description=__doc__)
-    sub = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    element = sub.add_parser("element", help="evaluate the element matrices of one cone")
+    top = _Parser(prog="conegen", description=DESCRIPTION,
+                  formatter_class=argparse.RawDescriptionHelpFormatter)
+    top.add_argument("--version", action="version", version=f"conegen {__version__}")
+    sub = top.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
+    element = sub.add_parser("element", help="the element matrices of one cone",
+                             description="The element matrices of one cone, in the paper's 12-DOF "
+                                         "order (or Nelson's 8 with --condense-shear). SI units.")
     for name, helptext in (("--ri", "inner radius at s = 0"), ("--Ri", "outer radius at s = 0"),
                            ("--rj", "inner radius at s = l"), ("--Rj", "outer radius at s = l"),
                            ("--length", "element length"), ("--E", "elastic modulus"),
@@ -102,7 +118,8 @@ def parser() -> argparse.ArgumentParser:
     for name in ("--e-i", "--e-j", "--f-i", "--f-j"):
         element.add_argument(name, type=_number, default=0.0, help="mass-centre eccentricity")
     element.add_argument("--condense-shear", action="store_true", help="Nelson's 8 DOFs")
-    element.add_argument("--backend", choices=("numpy", "c"), default="numpy")
+    element.add_argument("--backend", choices=("numpy", "c", "auto"), default="numpy",
+                         help="c: the compiled kernels or an error; auto: C, else NumPy with a warning")
     element.add_argument("--json", action="store_true")
     element.set_defaults(run=_element)
     audit = sub.add_parser("audit", help="hold the printed appendix against the derivation")
@@ -117,13 +134,50 @@ def parser() -> argparse.ArgumentParser:
     return top
 
 
+def _numeric_options(top: argparse.ArgumentParser) -> set[str]:
+    """Option strings, of every command, that take a number."""
+    options = set()
+    for action in top._actions:
+        for command in getattr(action, "choices", None) or {}:
+            if isinstance(action, argparse._SubParsersAction):
+                for inner in action.choices[command]._actions:
+                    if inner.type is _number:
+                        options.update(inner.option_strings)
+    return options
+
+
+def _attach_negative_numbers(argv: list[str], options: set[str]) -> list[str]:
+    """``--opt -1e5`` -> ``--opt=-1e5``: argparse takes '-1e5' for an option otherwise."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        if token in options and i + 1 < len(argv) and argv[i + 1].startswith("-"):
+            try:
+                float(argv[i + 1])
+            except ValueError:
+                pass
+            else:
+                out.append(f"{token}={argv[i + 1]}")
+                i += 2
+                continue
+        out.append(token)
+        i += 1
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = parser().parse_args(argv)
+    top = parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = top.parse_args(_attach_negative_numbers(argv, _numeric_options(top)))
     try:
         return args.run(args)
     except BrokenPipeError:
         return 0
-    except (UsageError, ValueError, OSError) as error:
+    except KeyboardInterrupt:
+        print(f"conegen {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except (UsageError, ValueError, TypeError, OSError, BackendUnavailable) as error:
         print(f"conegen {args.command}: {error}", file=sys.stderr)
         return 2
 
