@@ -1,0 +1,292 @@
+"""Global equations of a rotor (the assembly layer): DOF table and sparse matrices.
+
+Fixed frame (q, every lateral DOF of every node; supports remove DOFs):
+
+    M q'' + (Cb(Omega) + Dv + Dh/|omega - Omega| - Omega G) q'
+          + (KE + KA + Kb(Omega) - Omega (KCv + KCh/|omega - Omega|)) q = Omega^2 (Qc cos + Qs sin)
+
+with M = sum (MT + MR) + disks and point masses, G = sum G + disks (Ip N),
+KE = sum (KB + KS), KA = sum KA (axial load), the internal damping of the shaft
+material Dv = sum eta_v KE_e and KCv = sum eta_v KC_e (viscous, Zorzi & Nelson
+1977), Dh = sum eta_h KE_e and KCh = sum eta_h KC_e (hysteretic, divided by the
+relative whirl speed |omega - Omega|), bearings and seals Kb, Cb on (v, w).
+
+Rotating frame (p, q = R(Omega t) p, for rotors whose supports are isotropic):
+
+    M p'' + (2 Omega M N + Dv - Omega G) p' + (KE + KA - Omega^2 (M + G N)) p = Omega^2 Qc
+
+DOF order: node by node, [v, w, B, Gamma] and then the node's shear coordinates
+[beta, gamma] (``"nodal"`` shear; one shared set, or a left and a right set at a
+``Rotor.shear_breaks`` node), or none (``"condensed"``, Nelson's 8 DOF elements).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sps
+
+from .element import element_matrices
+from .model import NODE_DOFS, Rotor
+
+#: The element's DOFs (paper order) that are node i's, node j's, and the shear sets.
+_PRIMARY_I, _PRIMARY_J = (0, 1, 2, 3), (4, 5, 6, 7)
+_SHEAR_I, _SHEAR_J = (8, 9), (10, 11)
+
+
+@dataclass(frozen=True)
+class DofTable:
+    """Global DOFs: node, kind ("v", "w", "B", "Gamma", "beta", "gamma") and, for shear
+    coordinates, the side of the node they belong to ("left", "right" or "both")."""
+
+    node: np.ndarray
+    kind: tuple[str, ...]
+    side: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return len(self.kind)
+
+    def index(self, node: int, kind: str) -> int:
+        """Global index of a translation or rotation DOF of a node."""
+        return self._lateral[node, NODE_DOFS.index(kind)]
+
+    @cached_property
+    def _lateral(self) -> np.ndarray:
+        table = np.full((int(self.node.max()) + 1, 4), -1, dtype=np.intp)
+        for i, (node, kind) in enumerate(zip(self.node, self.kind)):
+            if kind in NODE_DOFS:
+                table[node, NODE_DOFS.index(kind)] = i
+        return table
+
+    def lateral(self, kind: str) -> np.ndarray:
+        """Global indices of one lateral DOF kind at every node (node order)."""
+        return self._lateral[:, NODE_DOFS.index(kind)]
+
+    def rows(self) -> list[dict]:
+        return [{"index": i, "node": int(n), "dof": k, "side": s}
+                for i, (n, k, s) in enumerate(zip(self.node, self.kind, self.side))]
+
+
+def _dof_layout(rotor: Rotor) -> tuple[DofTable, np.ndarray]:
+    """DOF table and, per element, the global index of each element DOF."""
+    nodal = rotor.shear == "nodal"
+    n_el, breaks = rotor.n_elements, rotor.shear_breaks
+    nodes, kinds, sides = [], [], []
+    lateral = np.empty((n_el + 1, 4), dtype=np.intp)
+    shear_left = np.full((n_el + 1, 2), -1, dtype=np.intp)   # the set of the element to the left
+    shear_right = np.full((n_el + 1, 2), -1, dtype=np.intp)  # the set of the element to the right
+    for node in range(n_el + 1):
+        for k, kind in enumerate(NODE_DOFS):
+            lateral[node, k] = len(kinds)
+            nodes.append(node), kinds.append(kind), sides.append("")
+        if not nodal:
+            continue
+        has_left, has_right = node > 0, node < n_el
+        shared = has_left and has_right and node not in breaks
+        for side, present, target in (("left", has_left, shear_left), ("right", has_right, shear_right)):
+            if not present or (shared and side == "right"):
+                continue
+            target[node] = [len(kinds), len(kinds) + 1]
+            for kind in ("beta", "gamma"):
+                nodes.append(node), kinds.append(kind), sides.append("both" if shared else side)
+        if shared:
+            shear_right[node] = shear_left[node]
+    k = np.arange(n_el)
+    columns = [lateral[k], lateral[k + 1]]
+    if nodal:
+        columns += [shear_right[k], shear_left[k + 1]]
+    element_dofs = np.concatenate(columns, axis=1)  # the element's paper order
+    return DofTable(np.array(nodes), tuple(kinds), tuple(sides)), element_dofs
+
+
+@dataclass(frozen=True)
+class RotorSystem:
+    """The assembled rotor: DOF table, free DOFs (supports removed) and global matrices
+    (full DOF set, CSR); see the module docstring for the equations."""
+
+    rotor: Rotor
+    dofs: DofTable
+    free: np.ndarray
+    M: sps.csr_matrix
+    G: sps.csr_matrix
+    KE: sps.csr_matrix
+    KA: sps.csr_matrix
+    Dv: sps.csr_matrix
+    KCv: sps.csr_matrix
+    Dh: sps.csr_matrix
+    KCh: sps.csr_matrix
+    Qc: np.ndarray
+    Qs: np.ndarray
+
+    @property
+    def n_dofs(self) -> int:
+        return len(self.dofs)
+
+    @property
+    def hysteretic(self) -> bool:
+        return self.Dh.nnz > 0 and bool(np.any(self.Dh.data))
+
+    @cached_property
+    def quarter_turn(self) -> sps.csr_matrix:
+        """N: (v, w) -> (-w, v) on every pair of the node (translations, rotations, shear)."""
+        n = self.n_dofs
+        first = np.array([i for i, k in enumerate(self.dofs.kind) if k in ("v", "B", "beta")])
+        rows = np.concatenate([first, first + 1])
+        cols = np.concatenate([first + 1, first])
+        values = np.concatenate([-np.ones(first.size), np.ones(first.size)])
+        return sps.csr_matrix((values, (rows, cols)), shape=(n, n))
+
+    def bearing_matrices(self, speed: float) -> tuple[sps.csr_matrix, sps.csr_matrix]:
+        """(Kb, Cb) of the bearings and seals at a spin speed (rad/s), full DOF set."""
+        rows, cols, k_values, c_values = [], [], [], []
+        for bearing in self.rotor.bearings:
+            stiffness, damping = bearing.coefficients(speed)
+            index = [self.dofs.index(bearing.node, "v"), self.dofs.index(bearing.node, "w")]
+            for r in range(2):
+                for c in range(2):
+                    rows.append(index[r]), cols.append(index[c])
+                    k_values.append(stiffness[r, c]), c_values.append(damping[r, c])
+        shape = (self.n_dofs, self.n_dofs)
+        return (sps.csr_matrix((k_values, (rows, cols)), shape=shape),
+                sps.csr_matrix((c_values, (rows, cols)), shape=shape))
+
+    def reduce(self, matrix):
+        """A matrix or vector restricted to the free DOFs."""
+        if sps.issparse(matrix):
+            return matrix.tocsr()[self.free][:, self.free]
+        return matrix[self.free]
+
+    def fixed_frame(self, speed: float, whirl: float | None = None) -> tuple[sps.csr_matrix, ...]:
+        """(M, C, K) on the free DOFs at spin speed Omega (rad/s); hysteretic internal
+        damping needs the whirl speed omega (rad/s, signed: > 0 forward)."""
+        Kb, Cb = self.bearing_matrices(speed)
+        C = Cb + self.Dv - speed * self.G
+        K = self.KE + self.KA + Kb - speed * self.KCv
+        if self.hysteretic:
+            if whirl is None or whirl == speed:
+                raise ValueError("whirl: hysteretic damping needs a whirl speed different from the spin")
+            factor = 1.0 / abs(whirl - speed)
+            C = C + factor * self.Dh
+            K = K - speed * factor * self.KCh
+        return self.reduce(self.M), self.reduce(C), self.reduce(K)
+
+    def rotating_frame(self, speed: float, whirl: float | None = None) -> tuple[sps.csr_matrix, ...]:
+        """(M, C, K) in the rotating frame (supports must be isotropic: kvv = kww, cvv = cww,
+        no cross terms); internal damping is plain damping there."""
+        for bearing in self.rotor.bearings:
+            stiffness, damping = bearing.coefficients(speed)
+            for name, a in (("stiffness", stiffness), ("damping", damping)):
+                if a[0, 1] != 0 or a[1, 0] != 0 or a[0, 0] != a[1, 1]:
+                    raise ValueError(f"{bearing.label}: the rotating frame needs isotropic bearings ({name})")
+        for support in self.rotor.supports:
+            if ("v" in support.fixed) != ("w" in support.fixed) or ("B" in support.fixed) != ("Gamma" in support.fixed):
+                raise ValueError(f"{support.label}: the rotating frame needs isotropic supports")
+        Kb, Cb = self.bearing_matrices(speed)
+        N = self.quarter_turn
+        internal = self.Dv
+        if self.hysteretic:
+            if whirl is None or whirl == speed:
+                raise ValueError("whirl: hysteretic damping needs a whirl speed different from the spin")
+            internal = internal + self.Dh / abs(whirl - speed)
+        # bearings (isotropic) commute with the rotation; their damping adds Omega Cb N to K
+        C = Cb + 2 * speed * self.M @ N + internal - speed * self.G
+        K = self.KE + self.KA + Kb + speed * Cb @ N - speed**2 * (self.M + self.G @ N)
+        return self.reduce(self.M), self.reduce(C), self.reduce(K)
+
+    def unbalance_force(self, speed: float) -> np.ndarray:
+        """Complex amplitude F (free DOFs): the force is Re(F e^{i Omega t}) = Omega^2 (Qc cos + Qs sin)."""
+        return self.reduce(speed**2 * (self.Qc - 1j * self.Qs))
+
+    def gravity_force(self, gravity: tuple[float, float] = (-9.80665, 0.0)) -> np.ndarray:
+        """Consistent load of gravity (m/s^2 along v, w), full DOF set: M times the rigid translation."""
+        field = np.zeros(self.n_dofs)
+        field[self.dofs.lateral("v")] = gravity[0]
+        field[self.dofs.lateral("w")] = gravity[1]
+        return self.M @ field
+
+    def expand(self, x: np.ndarray) -> np.ndarray:
+        """A free-DOF vector (or columns) back on the full DOF set (zeros at supports)."""
+        out = np.zeros((self.n_dofs,) + x.shape[1:], dtype=x.dtype)
+        out[self.free] = x
+        return out
+
+
+def _coo(element_dofs: np.ndarray, blocks: np.ndarray, n: int) -> sps.csr_matrix:
+    d = element_dofs.shape[1]
+    rows = np.repeat(element_dofs, d, axis=1).reshape(-1)
+    cols = np.tile(element_dofs, (1, d)).reshape(-1)
+    return sps.csr_matrix((blocks.reshape(-1), (rows, cols)), shape=(n, n))
+
+
+def _vector(element_dofs: np.ndarray, blocks: np.ndarray, n: int) -> np.ndarray:
+    out = np.zeros(n)
+    np.add.at(out, element_dofs.reshape(-1), blocks.reshape(-1))
+    return out
+
+
+def _eccentricities(rotor: Rotor) -> tuple[np.ndarray, ...]:
+    """(e_i, e_j, f_i, f_j) per element: each distributed unbalance's components
+    e = a cos(phase), f = a sin(phase) at the segment ends, linear along the segment."""
+    n = rotor.n_elements
+    e_i, e_j, f_i, f_j = (np.zeros(n) for _ in range(4))
+    starts = np.concatenate([[0], np.cumsum([s.elements for s in rotor.segments])])
+    for item in rotor.distributed_unbalances:
+        count = rotor.segments[item.segment].elements
+        (a0, a1), (p0, p1) = item.eccentricity, item.phase
+        xi = np.linspace(0.0, 1.0, count + 1)
+        e = a0 * np.cos(p0) + (a1 * np.cos(p1) - a0 * np.cos(p0)) * xi
+        f = a0 * np.sin(p0) + (a1 * np.sin(p1) - a0 * np.sin(p0)) * xi
+        part = slice(starts[item.segment], starts[item.segment] + count)
+        e_i[part] += e[:-1]
+        e_j[part] += e[1:]
+        f_i[part] += f[:-1]
+        f_j[part] += f[1:]
+    return e_i, e_j, f_i, f_j
+
+
+def assemble(rotor: Rotor, *, backend: str = "numpy") -> RotorSystem:
+    """The global matrices of a rotor (see the module docstring)."""
+    dofs, element_dofs = _dof_layout(rotor)
+    n = len(dofs)
+    condensed = rotor.shear == "condensed"
+    m = element_matrices(rotor.cones, rotor.materials, rotor.element_values("axial_load"),
+                         _eccentricities(rotor), backend=backend, condense_shear=condensed,
+                         names=("MT", "MR", "G", "KB", "KS", "KA", "KC", "Qc", "Qs"))
+    elastic = m["KB"] + m["KS"]
+    eta_v = rotor.element_values("eta_v")[:, None, None]
+    eta_h = rotor.element_values("eta_h")[:, None, None]
+    M = _coo(element_dofs, m["MT"] + m["MR"], n)
+    G = _coo(element_dofs, m["G"], n)
+    extra_m, extra_g = [], []
+    for disk in rotor.disks:
+        v, w, B, Gamma = (dofs.index(disk.node, k) for k in NODE_DOFS)
+        extra_m += [(v, v, disk.mass), (w, w, disk.mass), (B, B, disk.diametral_inertia),
+                    (Gamma, Gamma, disk.diametral_inertia)]
+        extra_g += [(B, Gamma, -disk.polar_inertia), (Gamma, B, disk.polar_inertia)]  # Ip N
+    for mass in rotor.point_masses:
+        v, w = dofs.index(mass.node, "v"), dofs.index(mass.node, "w")
+        extra_m += [(v, v, mass.mass), (w, w, mass.mass)]
+
+    def plus(matrix, entries):
+        if not entries:
+            return matrix
+        r, c, x = zip(*entries)
+        return (matrix + sps.csr_matrix((x, (r, c)), shape=(n, n))).tocsr()
+
+    Qc = _vector(element_dofs, m["Qc"], n)
+    Qs = _vector(element_dofs, m["Qs"], n)
+    for item in rotor.unbalances:
+        v, w = dofs.index(item.node, "v"), dofs.index(item.node, "w")
+        c, s = item.magnitude * np.cos(item.phase), item.magnitude * np.sin(item.phase)
+        Qc[v] += c
+        Qc[w] += s
+        Qs[v] -= s
+        Qs[w] += c
+    fixed = {dofs.index(s.node, k) for s in rotor.supports for k in s.fixed}
+    free = np.array([i for i in range(n) if i not in fixed], dtype=np.intp)
+    return RotorSystem(rotor, dofs, free, plus(M, extra_m), plus(G, extra_g), _coo(element_dofs, elastic, n),
+                       _coo(element_dofs, m["KA"], n), _coo(element_dofs, eta_v * elastic, n),
+                       _coo(element_dofs, eta_v * m["KC"], n), _coo(element_dofs, eta_h * elastic, n),
+                       _coo(element_dofs, eta_h * m["KC"], n), Qc, Qs)
