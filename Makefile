@@ -52,6 +52,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m bench.run
+	$(PY) -m bench.rotor  # bench-rotor: the rotor layer vs ROSS (bench/rotor.py)
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis

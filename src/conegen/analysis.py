@@ -1,0 +1,753 @@
+"""Rotordynamic analyses of an assembled rotor (the analysis layer): complex modes,
+Campbell diagram with critical speeds, unbalance response, stability, static deflection.
+
+Equations (``conegen.system``), fixed frame, free DOFs q:
+
+    M q'' + C(Omega) q' + K(Omega) q = Re(F e^{i Omega t}),
+    C = Cb + Dv - Omega G (+ Dh / |omega - Omega|),
+    K = KE + KA + Kb - Omega KCv (- Omega KCh / |omega - Omega|),
+
+and in the rotating frame (isotropic supports) ``RotorSystem.rotating_frame``.
+
+Modes: q = x e^{lambda t}; the first-order (state-space) form with z = [x; lambda x]
+
+    A z = lambda B z,   A = [[0, I], [-K, -C]],   B = [[I, 0], [0, M]],
+
+solved densely (``scipy.linalg.eig`` of B^-1 A, M by Cholesky) or by sparse shift-invert:
+mu = 1 / (lambda - sigma) are the largest eigenvalues of (A - sigma B)^-1 B
+(``scipy.sparse.linalg.eigs`` on a ``LinearOperator`` whose solve is one ``splu``
+of A - sigma B, a fixed start vector), sigma = 0 (the roots closest to the origin,
+i.e. the lowest frequencies of a lightly damped rotor; shifted off the origin if
+A is singular there, a free rotor). ``solver="auto"``: dense up to DENSE_LIMIT = 400
+free DOFs. Either way each reported root is then refined by one shift-invert step
+at itself (``_refine``), which makes the two solvers agree to ~1e-10.
+
+Threads: for models up to DENSE_LIMIT free DOFs, ``modes`` and ``campbell`` hold BLAS to
+one thread while they run (threadpoolctl; restored afterwards): OpenBLAS
+threads on matrices of a few hundred rows are slower, on a loaded machine 10-40x slower.
+
+A mode is underdamped when Im lambda > 0 (its conjugate root is dropped) and its
+damping ratio is below MAX_DAMPING_RATIO = 0.999 (overdamped roots made slightly
+complex by internal damping or the rotating frame are not modes); the k modes
+reported are those of smallest |lambda| (undamped natural frequency, so that a
+heavily damped high mode with a low damped frequency does not displace the
+lowest modes), listed in ascending damped frequency;
+frequency |Im lambda| / 2 pi (damped natural frequency, Hz), logarithmic
+decrement -2 pi Re lambda / |Im lambda|, damping ratio -Re lambda / |lambda|.
+
+Whirl. With q = Re(x e^{i omega t}), omega > 0, a node's orbit v = Re(V e^{i omega t}),
+w = Re(W e^{i omega t}) has the mean angular rate v w' - w v' = omega Im(V conj(W)),
+so the orbit turns in the spin sense (from v towards w, the sense of the quarter
+turn N: (v, w) -> (-w, v) and of q = R(Omega t) p) when Im(V conj(W)) > 0 --
+equivalently Im(conj(V) W) < 0: a forward circle is W = -i V, the eigenvector of
+N with eigenvalue +i. "forward" / "backward" when every node with a non-negligible
+orbit (|V|^2 + |W|^2 > 1e-4 of the largest) turns the same way, "mixed" otherwise
+(also for purely straight-line orbits). Tested by gyroscopic stiffening: the
+forward frequency of a disk rotor rises with speed, the backward one falls.
+
+Repeated roots (an isotropic rotor at rest, a double root in any frame) have an
+arbitrary eigenvector basis; when the free DOFs hold whole (v, w) pairs the pair
+is split into its forward and backward circular parts P+- x, P+- = (I -+ i N) / 2
+(N P+- x = +-i P+- x), kept when they are eigenvectors (residual check).
+
+Hysteretic internal damping (``system.hysteretic``) depends on the whirl speed of
+the mode itself: per mode a fixed-point iteration omega_{k+1} = s Im lambda(omega_k)
+with s = +1 forward, -1 backward (signed whirl), the roots of the equations with
+Dh / |omega_k - Omega| and Omega KCh / |omega_k - Omega|, the mode followed by its
+shape (MAC), started from the modes without hysteretic damping, until
+|omega_{k+1} - omega_k| <= 1e-10 |omega_k| (at most 100 iterations; a mode whose
+whirl reaches the spin speed exactly, a synchronous forward whirl, has a singular
+factor and is not supported). In the rotating frame the same iteration runs on the
+rotating-frame frequency, which is the relative whirl there; the whirl labels of
+rotating-frame modes describe orbits relative to the rotor.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
+from scipy.optimize import brentq, linear_sum_assignment
+
+from .system import RotorSystem
+
+from threadpoolctl import ThreadpoolController
+
+Solver = Literal["auto", "dense", "sparse"]
+Frame = Literal["fixed", "rotating"]
+#: Free DOFs up to which ``solver="auto"`` takes the dense eigensolver.
+DENSE_LIMIT = 400
+#: Relative amplitude (|V|^2 + |W|^2 over the largest) of the nodes that vote on the whirl.
+WHIRL_AMPLITUDE = 1e-4
+#: |Im(V conj W)| / (|V|^2 + |W|^2) below which a node's orbit is a straight line (no vote).
+WHIRL_PLANAR = 1e-6
+#: Roots with a damping ratio -Re lambda / |lambda| above this are not reported as modes: heavily
+#: overdamped roots that a circulatory term (internal damping) or the rotating frame turns slightly
+#: complex (Im lambda ~ a fraction of Omega, log decrement ~ 1e6), not vibration modes.
+MAX_DAMPING_RATIO = 0.999
+#: Log decrement below -STABILITY_TOL counts as unstable (round-off of undamped modes is ~1e-12).
+STABILITY_TOL = 1e-8
+
+
+# --------------------------------------------------------------------------- results
+
+@dataclass(frozen=True)
+class Mode:
+    """One underdamped mode: eigenvalue lambda (Im > 0), damped frequency |Im lambda|/2pi (Hz),
+    log decrement -2 pi Re lambda/|Im lambda|, damping ratio -Re lambda/|lambda|, whirl
+    ("forward" | "backward" | "mixed") and complex shape on the full DOF set (the largest
+    translation |v| or |w| is 1 + 0i)."""
+
+    eigenvalue: complex
+    frequency_hz: float
+    log_dec: float
+    damping_ratio: float
+    whirl: str
+    shape: np.ndarray
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """The modes at one spin speed (rad/s), ascending damped frequency; solver "dense" | "sparse"."""
+
+    speed: float
+    modes: tuple[Mode, ...]
+    solver: str
+    frame: str = "fixed"
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        return np.array([m.frequency_hz for m in self.modes])
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """A tracked mode's frequency crossing order * speed / 2 pi: speed (rad/s), order, tracked
+    mode index (Campbell column), frequency (Hz) of the mode there, its whirl."""
+
+    speed: float
+    order: float
+    mode: int
+    frequency_hz: float
+    whirl: str
+
+
+@dataclass(frozen=True)
+class Campbell:
+    """Tracked modes over speeds: frequency_hz, log_dec, whirl (S, K); mac (S - 1, K) is the
+    MAC of each tracked mode between neighbouring speeds (1: the same shape)."""
+
+    speeds: np.ndarray
+    frequency_hz: np.ndarray
+    log_dec: np.ndarray
+    whirl: np.ndarray
+    orders: tuple[float, ...]
+    critical_speeds: tuple[CriticalSpeed, ...]
+    mac: np.ndarray
+
+
+@dataclass(frozen=True)
+class Response:
+    """Steady unbalance response at ``nodes``: translations Re(X e^{i Omega t}), v and w (S, n_nodes)."""
+
+    speeds: np.ndarray
+    nodes: tuple[int, ...]
+    v: np.ndarray
+    w: np.ndarray
+
+    @property
+    def v_amplitude(self) -> np.ndarray:
+        return np.abs(self.v)
+
+    @property
+    def w_amplitude(self) -> np.ndarray:
+        return np.abs(self.w)
+
+    @property
+    def v_phase_deg(self) -> np.ndarray:
+        return np.degrees(np.angle(self.v))
+
+    @property
+    def w_phase_deg(self) -> np.ndarray:
+        return np.degrees(np.angle(self.w))
+
+    @property
+    def major_axis(self) -> np.ndarray:
+        """Semi-major axis of the elliptic orbit: sqrt((|V|^2 + |W|^2 + |V^2 + W^2|) / 2)."""
+        return np.sqrt((np.abs(self.v) ** 2 + np.abs(self.w) ** 2 + np.abs(self.v**2 + self.w**2)) / 2)
+
+    @property
+    def minor_axis(self) -> np.ndarray:
+        """Semi-minor axis: sqrt((|V|^2 + |W|^2 - |V^2 + W^2|) / 2)."""
+        d = np.abs(self.v) ** 2 + np.abs(self.w) ** 2 - np.abs(self.v**2 + self.w**2)
+        return np.sqrt(np.maximum(d, 0.0) / 2)
+
+
+@dataclass(frozen=True)
+class Stability:
+    """Onset speed of instability (rad/s, None if stable over the range), the mode losing
+    stability there, and the lowest log decrement over the modes at each speed."""
+
+    onset_speed: float | None
+    mode: Mode | None
+    log_dec: np.ndarray
+
+
+@dataclass(frozen=True)
+class Static:
+    """Static displacement (full DOF set) and reactions (label, node, force_v, force_w) in N:
+    the forces the supports and bearings apply to the rotor."""
+
+    displacement: np.ndarray
+    reactions: tuple[tuple[str, int, float, float], ...]
+
+
+# --------------------------------------------------------------------------- helpers
+
+def mac(x: np.ndarray, y: np.ndarray) -> float:
+    """Modal assurance criterion of two complex shapes: |x^H y|^2 / ((x^H x)(y^H y))."""
+    num = abs(np.vdot(x, y)) ** 2
+    den = np.vdot(x, x).real * np.vdot(y, y).real
+    return float(num / den) if den > 0 else 0.0
+
+
+def _mac_matrix(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """MAC of the columns of X against the columns of Y."""
+    num = np.abs(X.conj().T @ Y) ** 2
+    den = np.outer(np.sum(np.abs(X) ** 2, axis=0), np.sum(np.abs(Y) ** 2, axis=0))
+    return num / np.where(den > 0, den, 1.0)
+
+
+def _quarter_free(system: RotorSystem) -> sps.csr_matrix | None:
+    """N on the free DOFs, or None when a support fixes one DOF of a pair only."""
+    N = system.quarter_turn
+    free = np.zeros(system.n_dofs, dtype=bool)
+    free[system.free] = True
+    partner = np.abs(N).tocsr()
+    coupled = partner @ free.astype(float)
+    if np.any((coupled > 0) != free):
+        return None
+    return N[system.free][:, system.free].tocsr()
+
+
+def _whirl(system: RotorSystem, shape: np.ndarray) -> str:
+    """"forward" | "backward" | "mixed" from the translation orbits (module docstring)."""
+    V = shape[system.dofs.lateral("v")]
+    W = shape[system.dofs.lateral("w")]
+    amplitude = np.abs(V) ** 2 + np.abs(W) ** 2
+    top = amplitude.max(initial=0.0)
+    if top == 0:
+        return "mixed"
+    sense = np.imag(V * np.conj(W)) / np.where(amplitude > 0, amplitude, 1.0)
+    voting = (amplitude > WHIRL_AMPLITUDE * top) & (np.abs(sense) > WHIRL_PLANAR)
+    if not voting.any():
+        return "mixed"
+    if np.all(sense[voting] > 0):
+        return "forward"
+    if np.all(sense[voting] < 0):
+        return "backward"
+    return "mixed"
+
+
+def _normalise(system: RotorSystem, shape_full: np.ndarray) -> np.ndarray:
+    translations = np.concatenate([system.dofs.lateral("v"), system.dofs.lateral("w")])
+    top = translations[np.argmax(np.abs(shape_full[translations]))]
+    pivot = shape_full[top]
+    if pivot == 0:
+        pivot = shape_full[np.argmax(np.abs(shape_full))]
+    shape = shape_full / pivot
+    shape[top] = 1.0  # exactly, not 1 - 1 ulp
+    return shape
+
+
+def _residual(M, C, K, lam: complex, x: np.ndarray) -> float:
+    """Backward error of (lambda^2 M + lambda C + K) x = 0."""
+    mx, cx, kx = M @ x, C @ x, K @ x
+    r = np.linalg.norm(lam * lam * mx + lam * cx + kx)
+    scale = abs(lam) ** 2 * np.linalg.norm(mx) + abs(lam) * np.linalg.norm(cx) + np.linalg.norm(kx)
+    return float(r / scale) if scale > 0 else 0.0
+
+
+_CONTROLLER: list = []
+
+
+def _one_thread():
+    """A context holding BLAS to one thread (threadpoolctl): OpenBLAS threads on matrices
+    of a few hundred rows are slower, and on a loaded machine 10-40x slower."""
+    if not _CONTROLLER:
+        _CONTROLLER.append(ThreadpoolController())
+    return _CONTROLLER[0].limit(limits=1, user_api="blas")
+
+
+def _dense_eig(M, C, K) -> tuple[np.ndarray, np.ndarray]:
+    """All roots and free-DOF eigenvectors of the first-order form, dense."""
+    if M.shape[0] <= DENSE_LIMIT:
+        with _one_thread():
+            return _dense_eig_unlimited(M, C, K)
+    return _dense_eig_unlimited(M, C, K)
+
+
+def _dense_eig_unlimited(M, C, K) -> tuple[np.ndarray, np.ndarray]:
+    Md, Cd, Kd = (a.toarray() if sps.issparse(a) else np.asarray(a) for a in (M, C, K))
+    n = Md.shape[0]
+    try:
+        factor = sla.cho_factor(Md)
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -sla.cho_solve(factor, Kd)
+        A[n:, n:] = -sla.cho_solve(factor, Cd)
+        lam, Z = sla.eig(A)
+    except np.linalg.LinAlgError:  # M not positive definite: the generalised form
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Kd, -Cd]])
+        B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), Md]])
+        lam, Z = sla.eig(A, B)
+    return lam, Z[:n]
+
+
+def _refine(M, C, K, lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One shift-invert step per root of the first-order pencil (a computed root carries an
+    error ~ eps ||A|| times its condition, ||A|| set by the highest frequency):
+    y = (A - lambda0 B)^-1 B z0, mu = z0^H y / z0^H z0, lambda = lambda0 + 1 / mu; the error
+    becomes ~ |error|^2 / gap. The solve is reduced to the n DOFs: with B z0 = [b1; b2],
+    (K + s C + s^2 M) y1 = -b2 - (C + s M) b1, y2 = b1 + s y1 (s = lambda0)."""
+    if lam.size == 0:
+        return lam, X
+    with _one_thread() if M.shape[0] <= DENSE_LIMIT else contextlib.nullcontext():
+        return _refine_steps(M, C, K, lam, X)
+
+
+def _refine_steps(M, C, K, lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    lam, X = lam.copy(), X.copy()
+    dense = M.shape[0] <= DENSE_LIMIT
+    if dense:
+        M, C, K = (a.toarray() if sps.issparse(a) else np.asarray(a) for a in (M, C, K))
+    else:
+        M, C, K = (sps.csc_matrix(a, dtype=complex) for a in (M, C, K))
+    for j, s in enumerate(lam):
+        x = X[:, j]
+        b1, b2 = x, M @ (s * x)
+        rhs = -b2 - (C + s * M) @ b1
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                if dense:
+                    y1 = sla.solve(K + s * C + s * s * M, rhs, check_finite=False)
+                else:
+                    y1 = spla.splu((K + s * C + s * s * M).tocsc()).solve(rhs)
+        except (RuntimeError, np.linalg.LinAlgError):  # singular: lambda0 is a root to working precision
+            continue
+        y2 = b1 + s * y1
+        z0 = np.concatenate([x, s * x])
+        y = np.concatenate([y1, y2])
+        mu = np.vdot(z0, y) / np.vdot(z0, z0)
+        if not np.all(np.isfinite(y)) or mu == 0:
+            continue
+        lam[j] = s + 1.0 / mu
+        X[:, j] = y1 / np.linalg.norm(y1)
+    return lam, X
+
+
+def _sparse_eig(M, C, K, count: int, sigma: complex = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """``count`` roots nearest sigma and their free-DOF eigenvectors, sparse shift-invert."""
+    n = M.shape[0]
+    eye = sps.identity(n, format="csc")
+    A = sps.bmat([[None, eye], [-K, -C]], format="csc")
+    B = sps.bmat([[eye, None], [None, M]], format="csc")
+    dtype = complex if np.iscomplexobj(sigma) and sigma.imag != 0 else float
+    try:
+        lu = spla.splu((A - sigma * B).astype(dtype).tocsc())
+    except RuntimeError:  # singular at the shift (a rigid-body root at sigma = 0): shift off it
+        scale = math.sqrt(abs(K.diagonal()).max() / abs(M.diagonal()).max())
+        sigma = complex(sigma) + 1e-3j * scale
+        dtype = complex
+        lu = spla.splu((A - sigma * B).astype(dtype).tocsc())
+    op = spla.LinearOperator((2 * n, 2 * n), matvec=lambda y: lu.solve(np.asarray(B @ y, dtype=dtype)),
+                             dtype=dtype)
+    count = min(count, 2 * n - 2)
+    ncv = min(2 * n, max(2 * count + 1, 40))
+    start = np.cos(np.arange(2 * n) + 0.5).astype(dtype)  # a fixed start vector: reproducible
+    mu, Z = spla.eigs(op, k=count, which="LM", ncv=ncv, tol=0.0, maxiter=100 * 2 * n, v0=start)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return sigma + 1.0 / mu, Z[:n]
+
+
+def _underdamped(lam: np.ndarray, X: np.ndarray, M, K) -> tuple[np.ndarray, np.ndarray]:
+    """Roots with Im lambda > 0 (not real, not a rigid-body zero, damping ratio below
+    MAX_DAMPING_RATIO), ascending |Im lambda|."""
+    diag_m, diag_k = np.abs(M.diagonal()).max(), np.abs(K.diagonal()).max()
+    scale = math.sqrt(diag_k / diag_m) if diag_m > 0 else 1.0
+    with np.errstate(all="ignore"):
+        keep = (np.isfinite(lam) & (lam.imag > 1e-9 * np.abs(lam)) & (np.abs(lam) > 1e-9 * scale)
+                & (-lam.real < MAX_DAMPING_RATIO * np.abs(lam)))
+    lam, X = lam[keep], X[:, keep]
+    order = np.argsort(lam.imag, kind="stable")
+    return lam[order], X[:, order]
+
+
+def _split_pairs(lam: np.ndarray, X: np.ndarray, M, C, K, N) -> np.ndarray:
+    """Repeated roots: their eigenvector pair replaced by the circular parts P+- x."""
+    if N is None or lam.size < 2:
+        return X
+    X = X.copy()
+    i = 0
+    while i < lam.size - 1:
+        if abs(lam[i + 1] - lam[i]) <= 1e-6 * abs(lam[i]):
+            pair = X[:, i:i + 2]
+            turned = N @ pair
+            plus, minus = (pair - 1j * turned) / 2, (pair + 1j * turned) / 2
+            y_plus = plus[:, np.argmax(np.linalg.norm(plus, axis=0))]
+            y_minus = minus[:, np.argmax(np.linalg.norm(minus, axis=0))]
+            norm = np.linalg.norm(pair, axis=0).max()
+            before = max(_residual(M, C, K, lam[i], pair[:, 0]), _residual(M, C, K, lam[i + 1], pair[:, 1]))
+            if (min(np.linalg.norm(y_plus), np.linalg.norm(y_minus)) > 1e-3 * norm
+                    and max(_residual(M, C, K, lam[i], y_plus), _residual(M, C, K, lam[i + 1], y_minus))
+                    <= 100 * before + 1e-10):
+                X[:, i], X[:, i + 1] = y_plus, y_minus
+            i += 2
+        else:
+            i += 1
+    return X
+
+
+def _make_mode(system: RotorSystem, lam: complex, x_free: np.ndarray) -> Mode:
+    shape = _normalise(system, system.expand(x_free))
+    shape.setflags(write=False)
+    wd = abs(lam.imag)
+    return Mode(complex(lam), wd / (2 * math.pi), -2 * math.pi * lam.real / wd, -lam.real / abs(lam),
+                _whirl(system, shape), shape)
+
+
+def _matrices(system: RotorSystem, speed: float, frame: str, whirl: float | None = None):
+    if frame == "fixed":
+        return system.fixed_frame(speed, whirl)
+    if frame == "rotating":
+        return system.rotating_frame(speed, whirl)
+    raise ValueError(f"frame: expected 'fixed' or 'rotating', got {frame!r}")
+
+
+def _solve(system: RotorSystem, M, C, K, count: int, solver: str, N, sigma: complex = 0.0):
+    """The ``count`` underdamped roots of smallest |lambda| (the natural frequency; what the
+    shift-invert at sigma = 0 finds first) and their free-DOF vectors, ascending Im lambda."""
+    if solver == "dense":
+        lam, X = _dense_eig(M, C, K)
+    else:
+        lam, X = _sparse_eig(M, C, K, 2 * count + 10, sigma)
+    lam, X = _underdamped(lam, X, M, K)
+    nearest = np.sort(np.argsort(np.abs(lam), kind="stable")[:count])  # lowest |lambda|, by Im
+    lam, X = lam[nearest], X[:, nearest]
+    lam, X = _refine(M, C, K, lam, X)
+    order = np.argsort(lam.imag, kind="stable")
+    lam, X = lam[order], X[:, order]
+    X = _split_pairs(lam, X, M, C, K, N)
+    return lam, X
+
+
+def _without_hysteretic(system: RotorSystem) -> RotorSystem:
+    zero = sps.csr_matrix(system.Dh.shape)
+    return replace(system, Dh=zero, KCh=zero)
+
+
+def modes(system: RotorSystem, speed: float, k: int = 12, *, solver: Solver = "auto",
+          frame: Frame = "fixed") -> ModalResult:
+    """The lowest ``k`` underdamped modes at spin speed ``speed`` (rad/s), ascending damped
+    frequency, from the fixed-frame (``system.fixed_frame``) or rotating-frame
+    (``system.rotating_frame``) equations; the eigenproblem, solvers, whirl and the
+    hysteretic iteration are in the module docstring. ``solver="auto"``: dense up to
+    ``DENSE_LIMIT`` free DOFs, sparse shift-invert above."""
+    if k < 1:
+        raise ValueError(f"k: must be >= 1 ({k!r})")
+    if solver not in ("auto", "dense", "sparse"):
+        raise ValueError(f"solver: expected 'auto', 'dense' or 'sparse', got {solver!r}")
+    with _small(system):
+        return _modes(system, float(speed), k, solver, frame)
+
+
+def _small(system: RotorSystem):
+    """One BLAS thread for the whole analysis of a small model (see ``_one_thread``)."""
+    return _one_thread() if system.free.size <= DENSE_LIMIT else contextlib.nullcontext()
+
+
+def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -> ModalResult:
+    chosen = solver if solver != "auto" else ("dense" if system.free.size <= DENSE_LIMIT else "sparse")
+    N = _quarter_free(system)
+    base = _without_hysteretic(system) if system.hysteretic else system
+    M, C, K = _matrices(base, speed, frame)
+    lam, X = _solve(system, M, C, K, k, chosen, N)
+    result = [_make_mode(system, l, X[:, j]) for j, l in enumerate(lam)]
+    if system.hysteretic:
+        result = [_hysteretic_mode(system, speed, mode, chosen, frame, N) for mode in result]
+        result.sort(key=lambda m: m.frequency_hz)
+    return ModalResult(speed, tuple(result), chosen, frame)
+
+
+def _signed_whirl(mode: Mode, system: RotorSystem) -> float:
+    V = mode.shape[system.dofs.lateral("v")]
+    W = mode.shape[system.dofs.lateral("w")]
+    sign = 1.0 if np.sum(np.imag(V * np.conj(W))) >= 0 else -1.0
+    return sign * abs(mode.eigenvalue.imag)
+
+
+def _hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, frame: str, N) -> Mode:
+    """Fixed point on the whirl speed of one mode (module docstring). In the rotating frame the
+    signed rotating-frame frequency omega_r is the relative whirl: the fixed-frame whirl passed
+    to ``rotating_frame`` is omega_r + Omega."""
+    whirl = _signed_whirl(mode, system)
+    reference = mode.shape[system.free]
+    shift = speed if frame == "rotating" else 0.0
+    for _ in range(100):
+        absolute = whirl + shift
+        if absolute == speed:
+            absolute = speed * (1 + 1e-12) + 1e-12
+        M, C, K = _matrices(system, speed, frame, absolute)
+        if solver == "dense":
+            lam, X = _dense_eig(M, C, K)
+        else:
+            lam, X = _sparse_eig(M, C, K, 12, 1j * abs(whirl))
+        lam, X = _underdamped(lam, X, M, K)
+        if lam.size == 0:
+            break
+        j = int(np.argmax(_mac_matrix(reference[:, None], X)[0]))
+        lam, X = _refine(M, C, K, lam[j:j + 1], X[:, j:j + 1])
+        mode = _make_mode(system, lam[0], X[:, 0])
+        reference = mode.shape[system.free]
+        new = _signed_whirl(mode, system)
+        if abs(new - whirl) <= 1e-10 * abs(whirl):
+            return mode
+        whirl = new
+    warnings.warn(f"hysteretic damping: the whirl iteration did not converge at {speed!r} rad/s "
+                  f"(mode at {mode.frequency_hz:.6g} Hz)", RuntimeWarning, stacklevel=3)
+    return mode
+
+
+# --------------------------------------------------------------------------- Campbell
+
+def _tracked(system: RotorSystem, speed: float, reference: np.ndarray, k: int) -> Mode:
+    """The mode at ``speed`` whose shape is closest (MAC) to ``reference``."""
+    candidates = modes(system, speed, k).modes
+    return max(candidates, key=lambda m: mac(m.shape, reference))
+
+
+def campbell(system: RotorSystem, speeds: Sequence[float], k: int = 12, *, orders: Sequence[float] = (1.0,),
+             progress: Callable[[int, int], None] | None = None) -> Campbell:
+    """Campbell diagram: the lowest ``k`` modes at the first speed, followed over ``speeds``
+    (increasing, rad/s) by shape correlation, not by frequency order: at each speed the
+    k + 4 lowest modes are candidates, and the MAC matrix between the tracked shapes at
+    the previous speed and the candidates is assigned one to one
+    (``scipy.optimize.linear_sum_assignment`` maximising the total MAC).
+
+    Critical speeds: where a tracked mode's frequency crosses the excitation
+    order * Omega / 2 pi, bracketed by neighbouring samples (sign change of
+    2 pi f(Omega) - order Omega) and refined by ``scipy.optimize.brentq`` on the tracked
+    mode (the candidate with the largest MAC to the bracket's left shape) to
+    ~1e-12 relative. ``progress(i, total)`` is called after each speed."""
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.ndim != 1 or speeds.size < 1 or np.any(np.diff(speeds) <= 0):
+        raise ValueError("speeds: a 1-D increasing array")
+    with _small(system):
+        return _campbell(system, speeds, k, tuple(float(o) for o in orders), progress)
+
+
+def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[float, ...],
+              progress: Callable[[int, int], None] | None) -> Campbell:
+    total = speeds.size
+    first = modes(system, speeds[0], k).modes
+    K = len(first)
+    frequency = np.empty((total, K))
+    log_dec = np.empty((total, K))
+    whirl = np.empty((total, K), dtype=object)
+    macs = np.ones((max(total - 1, 0), K))
+    shapes = np.empty((total, K, system.n_dofs), dtype=complex)
+    current = list(first)
+
+    def store(i: int, tracked: list[Mode]) -> None:
+        for j, m in enumerate(tracked):
+            frequency[i, j], log_dec[i, j], whirl[i, j] = m.frequency_hz, m.log_dec, m.whirl
+            shapes[i, j] = m.shape
+
+    store(0, current)
+    if progress is not None:
+        progress(1, total)
+    for i in range(1, total):
+        candidates = modes(system, speeds[i], K + 4).modes
+        previous = np.array([m.shape for m in current]).T
+        table = _mac_matrix(previous, np.array([m.shape for m in candidates]).T)
+        rows, cols = linear_sum_assignment(-table)
+        tracked = list(current)
+        for r, c in zip(rows, cols):
+            tracked[r] = candidates[c]
+            macs[i - 1, r] = table[r, c]
+        current = tracked
+        store(i, current)
+        if progress is not None:
+            progress(i + 1, total)
+
+    criticals = []
+    for order in orders:
+        for j in range(K):
+            gap = 2 * math.pi * frequency[:, j] - order * speeds
+            for i in range(total - 1):
+                a, b = gap[i], gap[i + 1]
+                if a == 0 and i == 0 and speeds[0] > 0:
+                    criticals.append(CriticalSpeed(float(speeds[0]), order, j, float(frequency[0, j]),
+                                                   str(whirl[0, j])))
+                if not (a > 0 >= b or a < 0 <= b):
+                    continue
+                if b == 0:
+                    criticals.append(CriticalSpeed(float(speeds[i + 1]), order, j, float(frequency[i + 1, j]),
+                                                   str(whirl[i + 1, j])))
+                    continue
+                reference = shapes[i, j]
+
+                def g(speed: float, reference: np.ndarray = reference, order: float = order) -> float:
+                    return abs(_tracked(system, speed, reference, K + 4).eigenvalue.imag) - order * speed
+
+                root = brentq(g, speeds[i], speeds[i + 1], xtol=1e-12 * speeds[i + 1], rtol=1e-14)
+                mode = _tracked(system, root, reference, K + 4)
+                criticals.append(CriticalSpeed(float(root), order, j, mode.frequency_hz, mode.whirl))
+    criticals.sort(key=lambda c: (c.speed, c.order, c.mode))
+    for array in (frequency, log_dec, whirl, macs):
+        array.setflags(write=False)
+    speeds = speeds.copy()
+    speeds.setflags(write=False)
+    return Campbell(speeds, frequency, log_dec, whirl, orders, tuple(criticals), macs)
+
+
+# --------------------------------------------------------------------------- unbalance response
+
+def _response_matrix(system: RotorSystem, speed: float, N) -> sps.csc_matrix:
+    """Z(Omega) on the free DOFs: K_eff + i Omega C_eff - Omega^2 M (unbalance_response)."""
+    Kb, Cb = system.bearing_matrices(speed)
+    K = system.KE + system.KA + Kb - speed * system.KCv
+    C = Cb + system.Dv - speed * system.G
+    Z = system.reduce(K).astype(complex) + 1j * speed * system.reduce(C) - speed**2 * system.reduce(system.M)
+    if system.hysteretic:
+        if N is None:
+            raise ValueError("hysteretic damping in the unbalance response needs supports that fix "
+                             "whole (v, w) and (B, Gamma) pairs")
+        n = system.free.size
+        backward = (sps.identity(n, format="csr") + 1j * N) / 2   # P-: N P- x = -i P- x
+        Z = Z + 1j * (system.reduce(system.Dh) @ backward)
+    return Z.tocsc()
+
+
+def unbalance_response(system: RotorSystem, speeds: Sequence[float], nodes: Sequence[int], *,
+                       progress: Callable[[int, int], None] | None = None) -> Response:
+    """Steady synchronous response to the unbalance, q = Re(X e^{i Omega t}):
+
+        (K_eff + i Omega C_eff - Omega^2 M) X = F(Omega) = Omega^2 (Qc - i Qs)
+
+    (``system.unbalance_force``), K_eff = KE + KA + Kb(Omega) - Omega KCv,
+    C_eff = Cb(Omega) + Dv - Omega G, one sparse LU (``splu``) per speed on the free DOFs.
+
+    Viscous internal damping needs nothing more: on X = X+ + X-, N X+- = +-i X+-,
+    i Omega Dv X - Omega KCv X = i Omega Dv (I + i N) X = 2 i Omega Dv P- X (KC = KE N), so the
+    forward part (relative whirl 0) is undamped and the backward part (relative whirl
+    -2 Omega) sees 2 i Omega eta_v KE.
+
+    Hysteretic internal damping, eta_h / |omega - Omega| at the relative whirl, is applied to
+    the two parts separately with P+- = (I -+ i N) / 2. Forward part, omega = Omega:
+    (i Omega Dh - Omega Dh N) X+ / |omega - Omega| = (i Omega - i Omega) Dh X+ / 0 -> 0 (no
+    internal damping of a synchronous forward whirl). Backward part, omega = -Omega,
+    |omega - Omega| = 2 Omega: (i Omega Dh - Omega Dh N) X- / (2 Omega) = (i Dh + i Dh) X- / 2
+    = i eta_h KE P- X. So Z gains + i Dh P- (needs supports fixing whole pairs).
+    ``progress(i, total)`` is called after each speed."""
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    nodes = tuple(int(n) for n in nodes)
+    N = _quarter_free(system) if system.hysteretic else None
+    iv = system.dofs.lateral("v")[list(nodes)]
+    iw = system.dofs.lateral("w")[list(nodes)]
+    v = np.empty((speeds.size, len(nodes)), dtype=complex)
+    w = np.empty_like(v)
+    for s, speed in enumerate(speeds):
+        Z = _response_matrix(system, speed, N)
+        X = system.expand(spla.splu(Z).solve(system.unbalance_force(speed).astype(complex)))
+        v[s], w[s] = X[iv], X[iw]
+        if progress is not None:
+            progress(s + 1, speeds.size)
+    for a in (speeds, v, w):
+        a.setflags(write=False)
+    return Response(speeds, nodes, v, w)
+
+
+# --------------------------------------------------------------------------- stability
+
+def stability(system: RotorSystem, speeds: Sequence[float], k: int = 12, *,
+              progress: Callable[[int, int], None] | None = None) -> Stability:
+    """Onset of instability: the first speed where the lowest log decrement of the ``k``
+    lowest modes falls below zero. The sampled ``speeds`` bracket it (the first sample
+    with log decrement < -STABILITY_TOL after one with >= -STABILITY_TOL; tolerance of the
+    round-off of undamped modes), refined by ``brentq`` on
+    min log_dec(Omega) + STABILITY_TOL to 1e-6 relative (the shift moves the root by
+    STABILITY_TOL / slope, negligible). If the first sample is already unstable the
+    onset is that sample; None if every sample is stable. ``progress(i, total)`` is called
+    after each sampled speed (not during the refinement)."""
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.ndim != 1 or speeds.size < 1 or np.any(np.diff(speeds) <= 0):
+        raise ValueError("speeds: a 1-D increasing array")
+
+    def lowest(speed: float) -> tuple[float, Mode]:
+        result = modes(system, speed, k).modes
+        mode = min(result, key=lambda m: m.log_dec)
+        return mode.log_dec, mode
+
+    sampled = []
+    for i, speed in enumerate(speeds):
+        sampled.append(lowest(speed))
+        if progress is not None:
+            progress(i + 1, speeds.size)
+    log_dec = np.array([d for d, _ in sampled])
+    log_dec.setflags(write=False)
+    unstable = np.flatnonzero(log_dec < -STABILITY_TOL)
+    if unstable.size == 0:
+        return Stability(None, None, log_dec)
+    i = int(unstable[0])
+    if i == 0:
+        return Stability(float(speeds[0]), sampled[0][1], log_dec)
+    onset = brentq(lambda s: lowest(s)[0] + STABILITY_TOL, speeds[i - 1], speeds[i],
+                   xtol=1e-7 * speeds[i], rtol=1e-6)
+    return Stability(float(onset), lowest(onset)[1], log_dec)
+
+
+# --------------------------------------------------------------------------- static deflection
+
+def static_deflection(system: RotorSystem, gravity: tuple[float, float] = (-9.80665, 0.0),
+                      speed: float = 0.0) -> Static:
+    """Static deflection under gravity (m/s^2 along v, w): K q = F on the free DOFs with
+    K = KE + KA + Kb(speed), F = M g (``system.gravity_force``, the consistent load).
+
+    Reactions (forces on the rotor): at a support, R = (K q - F) at its fixed v, w DOFs
+    (including the bearing stiffness of that node: the support carries what its fixed DOF
+    would have carried); at a bearing, -Kb q at its free v, w. As KE and KA have the rigid
+    translation in their null space, the reactions and the weight sum to zero."""
+    Kb, _ = system.bearing_matrices(speed)
+    K = (system.KE + system.KA + Kb).tocsr()
+    F = system.gravity_force(gravity)
+    q_free = spla.splu(system.reduce(K).tocsc()).solve(system.reduce(F))
+    q = system.expand(q_free)
+    residual = K @ q - F
+    free = np.zeros(system.n_dofs, dtype=bool)
+    free[system.free] = True
+    bearing_force = -(Kb @ q)
+    reactions = []
+    for support in system.rotor.supports:
+        forces = []
+        for kind in ("v", "w"):
+            index = system.dofs.index(support.node, kind)
+            forces.append(float(residual[index]) if not free[index] else 0.0)
+        reactions.append((support.label, support.node, forces[0], forces[1]))
+    for bearing in system.rotor.bearings:
+        forces = []
+        for kind in ("v", "w"):
+            index = system.dofs.index(bearing.node, kind)
+            forces.append(float(bearing_force[index]) if free[index] else 0.0)
+        reactions.append((bearing.label, bearing.node, forces[0], forces[1]))
+    q.setflags(write=False)
+    return Static(q, tuple(reactions))

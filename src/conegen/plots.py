@@ -1,0 +1,205 @@
+"""Plots of the rotor-dynamics results (PNG, matplotlib's Agg canvas; ``pip install conegen[plot]``).
+
+``plot_campbell``            damped natural frequencies against speed, forward / backward /
+                             mixed whirl told apart, the excitation-order lines and the
+                             critical speeds
+``plot_mode_shape``          a mode's orbits along the shaft (3-D) with the two lateral views
+``plot_unbalance_response``  Bode plots: amplitude and phase against speed per node
+``plot_stability``           logarithmic decrements against speed, the onset of instability
+
+The figures are drawn on ``matplotlib.figure.Figure`` directly (no pyplot): nothing of
+matplotlib's global state (the interactive backend) is touched. Speeds are shown in
+rev/min; the results carry rad/s.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["PlotUnavailable", "available", "plot_campbell", "plot_mode_shape", "plot_stability", "plot_unbalance_response"]
+
+RPM = 2.0 * math.pi / 60.0
+_WHIRL_STYLE = {"forward": dict(color="tab:red", marker="^", label="forward"),
+                "backward": dict(color="tab:blue", marker="v", label="backward"),
+                "mixed": dict(color="tab:gray", marker="o", label="mixed")}
+
+
+class PlotUnavailable(RuntimeError):
+    """matplotlib is not installed."""
+
+
+def available() -> None:
+    """Raise ``PlotUnavailable`` unless matplotlib can be imported (check before a long computation)."""
+    _figure()
+
+
+def _figure(**kwargs):
+    try:
+        from matplotlib.figure import Figure
+    except ImportError as error:
+        raise PlotUnavailable("plotting needs matplotlib: install conegen[plot] "
+                              "(pip install 'conegen[plot]')") from error
+    return Figure(**kwargs)
+
+
+def _save(figure, path) -> Path:
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise ValueError(f"{path}: plots are written as PNG (a .png file name)")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, format="png", dpi=120)
+    return path
+
+
+def _whirl_scatter(axes, speeds_rpm: np.ndarray, values: np.ndarray, whirl: np.ndarray) -> None:
+    values = np.asarray(values, dtype=float)
+    whirl = np.asarray(whirl, dtype=object)
+    x = np.broadcast_to(speeds_rpm[:, None], values.shape)
+    for kind, style in _WHIRL_STYLE.items():
+        mask = (whirl == kind) & np.isfinite(values)
+        if mask.any():
+            axes.scatter(x[mask], values[mask], s=14, zorder=3, **style)
+
+
+def plot_campbell(campbell, path) -> Path:
+    """Campbell diagram of ``analysis.campbell`` (frequency in Hz against rev/min)."""
+    figure = _figure(figsize=(8, 5.5), layout="constrained")
+    axes = figure.add_subplot()
+    rpm = np.asarray(campbell.speeds, dtype=float) / RPM
+    frequency = np.asarray(campbell.frequency_hz, dtype=float)
+    _whirl_scatter(axes, rpm, frequency, campbell.whirl)
+    for k in range(frequency.shape[1]):
+        axes.plot(rpm, frequency[:, k], color="0.8", lw=0.8, zorder=1)
+    top = np.nanmax(frequency) * 1.05 if np.isfinite(frequency).any() else 1.0
+    for order in campbell.orders:
+        line = order * rpm / 60.0
+        axes.plot(rpm, line, "k--", lw=1.0, zorder=2)
+        visible = line <= top
+        if visible.any():
+            i = int(np.nonzero(visible)[0][-1])
+            axes.annotate(f"{order:g}X", (rpm[i], line[i]), textcoords="offset points", xytext=(3, 3), fontsize=8)
+    critical = list(campbell.critical_speeds)
+    if critical:
+        axes.scatter([c.speed / RPM for c in critical], [c.frequency_hz for c in critical], s=60,
+                     facecolors="none", edgecolors="k", linewidths=1.5, zorder=4, label="critical speed")
+        for c in critical:
+            axes.annotate(f"{c.speed / RPM:.0f} rpm", (c.speed / RPM, c.frequency_hz), textcoords="offset points",
+                          xytext=(5, -12), fontsize=8)
+    axes.set_xlim(rpm.min(), rpm.max() if rpm.max() > rpm.min() else rpm.min() + 1.0)
+    axes.set_ylim(0.0, top)
+    axes.set_xlabel("speed (rev/min)")
+    axes.set_ylabel("damped natural frequency (Hz)")
+    axes.set_title("Campbell diagram")
+    axes.grid(True, alpha=0.3)
+    axes.legend(loc="upper left", fontsize=8)
+    return _save(figure, path)
+
+
+def plot_mode_shape(system, mode, path) -> Path:
+    """The orbits of a mode (``analysis.Mode``, full-DOF complex ``shape``) along the shaft:
+    a 3-D view and the v and w views, normalised to the largest translation."""
+    figure = _figure(figsize=(10, 5.5), layout="constrained")
+    shape = np.asarray(mode.shape)
+    if shape.shape[0] != system.n_dofs:
+        shape = system.expand(shape)
+    x = np.asarray(system.rotor.node_positions)
+    v, w = shape[system.dofs.lateral("v")], shape[system.dofs.lateral("w")]
+    scale = max(np.abs(v).max(), np.abs(w).max())
+    if scale > 0:
+        peak = v[np.argmax(np.abs(v))] if np.abs(v).max() >= np.abs(w).max() else w[np.argmax(np.abs(w))]
+        rotation = np.conj(peak) / abs(peak)  # the largest translation real at t = 0
+        v, w = v * rotation / scale, w * rotation / scale
+    theta = np.linspace(0.0, 2 * np.pi, 61)
+    orbit_v = np.real(v[:, None] * np.exp(1j * theta))
+    orbit_w = np.real(w[:, None] * np.exp(1j * theta))
+    space = figure.add_subplot(1, 2, 1, projection="3d")
+    for i in range(x.size):
+        space.plot(np.full(theta.size, x[i]), orbit_v[i], orbit_w[i], color="tab:blue", lw=0.8)
+    space.plot(x, orbit_v[:, 0], orbit_w[:, 0], color="tab:red", lw=1.5, label="t = 0")
+    space.plot(x, np.zeros_like(x), np.zeros_like(x), color="k", lw=0.8)
+    space.set_xlabel("x (m)", labelpad=8)
+    space.set_ylabel("v", labelpad=10)
+    space.set_zlabel("w", labelpad=10)
+    space.legend(fontsize=8)
+    for row, (name, values) in enumerate((("v", v), ("w", w))):
+        axes = figure.add_subplot(2, 2, 2 * (row + 1))
+        axes.plot(x, np.real(values), "-o", ms=3, label=f"Re {name}")
+        axes.plot(x, np.imag(values), "--", label=f"Im {name}")
+        axes.plot(x, np.abs(values), ":", color="k", label=f"|{name}|")
+        axes.axhline(0.0, color="0.6", lw=0.6)
+        axes.set_ylabel(name)
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=7, loc="best")
+        if row == 1:
+            axes.set_xlabel("x (m)")
+    figure.suptitle(f"{mode.frequency_hz:.2f} Hz, {mode.whirl} whirl, log dec {mode.log_dec:.4g}")
+    return _save(figure, path)
+
+
+def plot_unbalance_response(response, path) -> Path:
+    """Bode plots of ``analysis.unbalance_response``: amplitude (log) and phase per node, v and w."""
+    figure = _figure(figsize=(8, 7), layout="constrained")
+    rpm = np.asarray(response.speeds, dtype=float) / RPM
+    amplitude_axes = figure.add_subplot(2, 1, 1)
+    phase_axes = figure.add_subplot(2, 1, 2, sharex=amplitude_axes)
+    colours = [f"C{i % 10}" for i in range(len(response.nodes))]
+    v_amp, w_amp = np.asarray(response.v_amplitude), np.asarray(response.w_amplitude)
+    v_phase, w_phase = np.asarray(response.v_phase_deg), np.asarray(response.w_phase_deg)
+    major = np.asarray(response.major_axis)
+    for j, node in enumerate(response.nodes):
+        c = colours[j]
+        amplitude_axes.plot(rpm, v_amp[:, j], "-", color=c, label=f"node {node} v")
+        amplitude_axes.plot(rpm, w_amp[:, j], "--", color=c, label=f"node {node} w")
+        amplitude_axes.plot(rpm, major[:, j], ":", color=c, lw=2, label=f"node {node} major axis")
+        phase_axes.plot(rpm, v_phase[:, j], "-", color=c)
+        phase_axes.plot(rpm, w_phase[:, j], "--", color=c)
+    if np.any(np.concatenate([v_amp.ravel(), w_amp.ravel()]) > 0):
+        amplitude_axes.set_yscale("log")
+    amplitude_axes.set_ylabel("amplitude (m)")
+    amplitude_axes.set_title("unbalance response")
+    amplitude_axes.grid(True, which="both", alpha=0.3)
+    amplitude_axes.legend(fontsize=7, ncol=max(1, len(response.nodes)))
+    phase_axes.set_ylabel("phase (deg)")
+    phase_axes.set_xlabel("speed (rev/min)")
+    phase_axes.set_ylim(-180, 180)
+    phase_axes.set_yticks(range(-180, 181, 90))
+    phase_axes.grid(True, alpha=0.3)
+    return _save(figure, path)
+
+
+def plot_stability(result, path, speeds_rad_s=None) -> Path:
+    """Logarithmic decrements against speed: of an ``analysis.Campbell`` (every mode, by
+    whirl), or of an ``analysis.Stability`` (its ``log_dec``; pass the sweep's
+    ``speeds_rad_s`` if the result does not carry them), with the onset of instability."""
+    speeds = getattr(result, "speeds", None) if speeds_rad_s is None else speeds_rad_s
+    if speeds is None:
+        raise ValueError("plot_stability: the speeds of the sweep are needed (speeds_rad_s)")
+    rpm = np.asarray(speeds, dtype=float) / RPM
+    log_dec = np.asarray(result.log_dec, dtype=float)
+    figure = _figure(figsize=(8, 5), layout="constrained")
+    axes = figure.add_subplot()
+    whirl = getattr(result, "whirl", None)
+    if log_dec.ndim == 2 and whirl is not None:
+        _whirl_scatter(axes, rpm, log_dec, whirl)
+    elif log_dec.ndim == 2:
+        for k in range(log_dec.shape[1]):
+            axes.plot(rpm, log_dec[:, k], "-o", ms=3, label=f"mode {k}")
+    else:
+        axes.plot(rpm, log_dec, "-o", ms=3, label="least stable mode")
+    axes.axhline(0.0, color="k", lw=1.0)
+    onset = getattr(result, "onset_speed", None)
+    if onset is None and log_dec.ndim == 2:
+        least = np.nanmin(log_dec, axis=1)
+        unstable = np.nonzero(least < 0)[0]
+        onset = speeds[unstable[0]] if unstable.size else None
+    if onset is not None:
+        axes.axvline(onset / RPM, color="tab:red", ls="--", label=f"onset {onset / RPM:.0f} rpm")
+    axes.set_xlabel("speed (rev/min)")
+    axes.set_ylabel("logarithmic decrement")
+    axes.set_title("stability")
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize=8)
+    return _save(figure, path)

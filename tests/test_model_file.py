@@ -1,0 +1,446 @@
+"""Rotor model files (conegen.model_file) and the matrix export (conegen.export): every
+schema key, every error as one ValueError naming file, table and key, the examples, and
+round trips (Python-built == TOML-loaded; exported files read back by SciPy)."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.io
+import scipy.sparse as sps
+
+from conegen.export import export_matrices, system_matrices
+from conegen.model import (
+    Bearing,
+    DistributedUnbalance,
+    Disk,
+    PointMass,
+    Rotor,
+    Segment,
+    ShaftMaterial,
+    Support,
+    Unbalance,
+)
+from conegen.model_file import RPM, load_rotor, rotor_from_dict
+from conegen.system import assemble
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+# Every key of the schema, once at least.
+FULL = """\
+[model]
+shear = "condensed"
+name = "full"
+
+[materials.steel]
+E = 2.1e11
+G = 8.0e10
+rho = 7800
+eta_v = 1e-5
+eta_h = 0.002
+
+[materials.alloy]
+E = 1.1e11
+nu = 0.32
+rho = 4400.0
+
+[[shaft]]
+length = 0.4
+outer_diameter = [0.05, 0.07]
+inner_diameter = [0.01, 0.02]
+material = "steel"
+elements = 4
+shear_factor = 0.8
+axial_load = 1500.0
+
+[[shaft]]
+length = 0.6
+outer_diameter = 0.07
+material = "alloy"
+elements = 6
+
+[[disk]]
+node = 4
+mass = 10.0
+polar_inertia = 0.1
+diametral_inertia = 0.05
+
+[[point_mass]]
+node = 7
+mass = 1.5
+
+[[bearing]]
+node = 0
+kvv = 1e7
+kvw = 2e5
+kwv = -2e5
+kww = 2e7
+cvv = 100.0
+cvw = 10.0
+cwv = -10.0
+cww = 200.0
+
+[[bearing]]
+node = 10
+speed_rpm = [0, 3000, 6000]
+kvv = [1e7, 2e7, 4e7]
+kww = 3e7
+cvv = [100, 200, 300]
+cww = [400, 500, 600]
+
+[[seal]]
+node = 8
+k = 1e5
+c = 50
+
+[[support]]
+node = 2
+fixed = ["v", "w", "B", "Gamma"]
+
+[[unbalance]]
+node = 4
+magnitude = 1e-4
+phase = 90
+
+[[unbalance]]
+node = 9
+magnitude = 2e-5
+
+[[distributed_unbalance]]
+shaft = 1
+eccentricity = [1e-5, 3e-5]
+phase = [0, 180]
+
+[[distributed_unbalance]]
+shaft = 0
+eccentricity = 2e-5
+"""
+
+
+def fields(item):
+    """The dataclass fields of a model item, label and cache left out, arrays as lists."""
+    out = {}
+    for f in dataclasses.fields(item):
+        if f.name in ("label", "_cache"):
+            continue
+        value = getattr(item, f.name)
+        if dataclasses.is_dataclass(value):
+            value = fields(value)
+        elif isinstance(value, tuple) and value and dataclasses.is_dataclass(value[0]):
+            value = [fields(v) for v in value]
+        elif isinstance(value, np.ndarray):
+            value = value.tolist()
+        out[f.name] = value
+    return out
+
+
+def write(tmp_path: Path, text: str, name: str = "rotor.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_every_key_of_the_schema(tmp_path):
+    rotor = load_rotor(write(tmp_path, FULL))
+    assert (rotor.name, rotor.shear, rotor.n_nodes) == ("full", "condensed", 11)
+    steel, alloy = rotor.segments[0].material, rotor.segments[1].material
+    assert steel == ShaftMaterial("steel", 2.1e11, 8.0e10, 7800.0, 1e-5, 0.002)
+    assert alloy == ShaftMaterial.from_nu("alloy", 1.1e11, 0.32, 4400.0)
+    first, second = rotor.segments
+    assert (first.length, first.outer_diameter, first.inner_diameter, first.elements) == (
+        0.4, (0.05, 0.07), (0.01, 0.02), 4)
+    assert (first.shear_factor, first.axial_load) == (0.8, 1500.0)
+    assert (second.inner_diameter, second.shear_factor, second.axial_load) == ((0.0, 0.0), None, 0.0)
+    assert fields(rotor.disks[0]) == fields(Disk(4, 10.0, 0.1, 0.05))
+    assert fields(rotor.point_masses[0]) == fields(PointMass(7, 1.5))
+    plain, tabulated, seal = rotor.bearings
+    np.testing.assert_array_equal(plain.stiffness, [[1e7, 2e5], [-2e5, 2e7]])
+    np.testing.assert_array_equal(plain.damping, [[100, 10], [-10, 200]])
+    assert plain.speeds is None and plain.kind == "bearing"
+    np.testing.assert_allclose(tabulated.speeds, np.array([0, 3000, 6000]) * 2 * math.pi / 60)
+    np.testing.assert_array_equal(tabulated.stiffness[:, 0, 0], [1e7, 2e7, 4e7])
+    np.testing.assert_array_equal(tabulated.stiffness[:, 1, 1], [3e7] * 3)  # a number: constant
+    np.testing.assert_array_equal(tabulated.stiffness[:, 0, 1], [0.0] * 3)  # omitted: 0
+    np.testing.assert_array_equal(tabulated.damping[:, 1, 1], [400, 500, 600])
+    k, c = tabulated.coefficients(4500 * RPM)  # interpolated in speed
+    np.testing.assert_allclose([k[0, 0], c[0, 0]], [3e7, 250.0])
+    assert seal.kind == "seal"
+    np.testing.assert_array_equal(seal.stiffness, [[1e5, 0], [0, 1e5]])
+    np.testing.assert_array_equal(seal.damping, [[50, 0], [0, 50]])
+    assert rotor.supports[0].fixed == ("v", "w", "B", "Gamma")
+    assert rotor.unbalances[0].phase == pytest.approx(math.pi / 2)  # degrees in the file
+    assert (rotor.unbalances[1].magnitude, rotor.unbalances[1].phase) == (2e-5, 0.0)
+    spread, constant = rotor.distributed_unbalances
+    assert (spread.segment, spread.eccentricity) == (1, (1e-5, 3e-5))
+    assert spread.phase == pytest.approx((0.0, math.pi))
+    assert (constant.segment, constant.eccentricity, constant.phase) == (0, (2e-5, 2e-5), (0.0, 0.0))
+    assert rotor.bearings[1].label == f"{tmp_path / 'rotor.toml'}: [[bearing]] 1"
+    assemble(rotor)  # it assembles
+
+
+def test_defaults_and_rotor_from_dict():
+    data = {"materials": {"m": {"E": 2e11, "nu": 0.3, "rho": 7800}},
+            "shaft": [{"length": 1, "outer_diameter": 0.05, "material": "m", "elements": 2}]}
+    rotor = rotor_from_dict(data)
+    assert (rotor.shear, rotor.name, rotor.n_nodes) == ("nodal", "rotor", 3)
+    assert rotor.segments[0].label == "<dict>: [[shaft]] 0"
+    with pytest.raises(ValueError, match=r"^<dict>: \[\[shaft\]\] 0: missing key 'elements'$"):
+        rotor_from_dict({**data, "shaft": [{"length": 1, "outer_diameter": 0.05, "material": "m"}]})
+
+
+def test_the_name_defaults_to_the_file_stem(tmp_path):
+    text = FULL.replace('name = "full"\n', "")
+    assert load_rotor(write(tmp_path, text, "my_rotor.toml")).name == "my_rotor"
+
+
+def python_pinned_shaft() -> Rotor:
+    nu = 0.3
+    steel = ShaftMaterial.from_nu("steel", 2.11e11, nu, 7810.0)
+    shaft = Segment(1.0, 0.05, 0.0, steel, 20, shear_factor=6 * (1 + nu) / (7 + 6 * nu))
+    return Rotor((shaft,), supports=(Support(0, ("v", "w")), Support(20, ("v", "w"))),
+                 name="pinned uniform shaft")
+
+
+def test_round_trip_python_built_equals_toml_loaded():
+    loaded, built = load_rotor(EXAMPLES / "pinned_shaft.toml"), python_pinned_shaft()
+    assert fields(loaded) == fields(built)
+    a, b = assemble(loaded), assemble(built)
+    for name in ("M", "G", "KE", "KA", "Dv", "KCv"):
+        assert (getattr(a, name) != getattr(b, name)).nnz == 0, name
+    np.testing.assert_array_equal(a.free, b.free)
+
+
+def test_round_trip_of_every_item(tmp_path):
+    steel = ShaftMaterial("steel", 2.1e11, 8.0e10, 7800.0, 1e-5, 0.002)
+    alloy = ShaftMaterial.from_nu("alloy", 1.1e11, 0.32, 4400.0)
+    built = Rotor(
+        (Segment(0.4, (0.05, 0.07), (0.01, 0.02), steel, 4, 0.8, 1500.0), Segment(0.6, 0.07, 0.0, alloy, 6)),
+        disks=(Disk(4, 10.0, 0.1, 0.05),),
+        bearings=(Bearing(0, [[1e7, 2e5], [-2e5, 2e7]], [[100, 10], [-10, 200]]),
+                  Bearing(10, [[[k, 0], [0, 3e7]] for k in (1e7, 2e7, 4e7)],
+                          [[[c, 0], [0, d]] for c, d in ((100, 400), (200, 500), (300, 600))],
+                          speeds=np.array([0, 3000, 6000]) * RPM),
+                  Bearing(8, np.eye(2) * 1e5, np.eye(2) * 50, kind="seal")),
+        point_masses=(PointMass(7, 1.5),), supports=(Support(2, ("v", "w", "B", "Gamma")),),
+        unbalances=(Unbalance(4, 1e-4, math.radians(90)), Unbalance(9, 2e-5)),
+        distributed_unbalances=(DistributedUnbalance(1, (1e-5, 3e-5), (0.0, math.pi)),
+                                DistributedUnbalance(0, (2e-5, 2e-5))),
+        shear="condensed", name="full")
+    assert fields(load_rotor(write(tmp_path, FULL))) == fields(built)
+
+
+@pytest.mark.parametrize("name", ["pinned_shaft", "overhung_tapered", "distributed_unbalance",
+                                  "internal_damping"])
+def test_the_examples_load_and_assemble(name):
+    rotor = load_rotor(EXAMPLES / f"{name}.toml")
+    system = assemble(rotor)
+    assert system.n_dofs == len(system.dofs.rows()) > 0
+    assert all(rotor.name for rotor in (rotor,))
+
+
+def test_the_examples_hold_what_they_say():
+    overhung = load_rotor(EXAMPLES / "overhung_tapered.toml")
+    assert overhung.length == pytest.approx(1.2)
+    assert sum(b.kind == "bearing" for b in overhung.bearings) == 2
+    assert any(b.speeds is not None for b in overhung.bearings)
+    assert all(b.damping[..., 0, 0].min() > 0 and not np.allclose(b.stiffness[..., 0, 0], b.stiffness[..., 1, 1])
+               for b in overhung.bearings if b.kind == "bearing")
+    bearing_nodes = [b.node for b in overhung.bearings if b.kind == "bearing"]
+    assert max(d.node for d in overhung.disks) > max(bearing_nodes)  # one disk is overhung
+    assert overhung.unbalances and overhung.segments[0].inner_diameter[0] > 0
+    assert load_rotor(EXAMPLES / "internal_damping.toml").segments[0].material.eta_v > 0
+    assert load_rotor(EXAMPLES / "distributed_unbalance.toml").distributed_unbalances
+
+
+BASE = """\
+[materials.steel]
+E = 2.11e11
+nu = 0.3
+rho = 7810.0
+
+[[shaft]]
+length = 1.0
+outer_diameter = 0.05
+material = "steel"
+elements = 20
+
+[[bearing]]
+node = 0
+k = 1e8
+
+[[bearing]]
+node = 20
+kvv = 1e8
+kww = 1e8
+"""
+
+# (replace this, by this) in BASE, (None, appended text) or ("", text put first); the expected
+# message, after "FILE: ".
+ERRORS = [
+    ("kww = 1e8\n", "kww = 1e8\nkvx = 1.0\n", "[[bearing]] 1: unknown key 'kvx'"),
+    ("length = 1.0\n", "", "[[shaft]] 0: missing key 'length'"),
+    ("kvv = 1e8\n", 'kvv = "stiff"\n', "[[bearing]] 1: kvv must be a number, got string 'stiff'"),
+    ("kvv = 1e8\n", "kvv = true\n", "[[bearing]] 1: kvv must be a number, got boolean True"),
+    ("elements = 20\n", "elements = 20.0\n", "[[shaft]] 0: elements must be an integer, got float 20.0"),
+    ("elements = 20\n", "elements = 0\n", "[[shaft]] 0: elements must be >= 1, got 0"),
+    ("outer_diameter = 0.05\n", "outer_diameter = 0.05\ninner_diameter = [0.02, 0.06]\n",
+     "[[shaft]] 0: inner_diameter (0.06) must be below outer_diameter (0.05) at the right end"),
+    ("outer_diameter = 0.05\n", "outer_diameter = [0.05, 0.04, 0.03]\n",
+     "[[shaft]] 0: outer_diameter must be a number or [left, right], got an array of 3 values"),
+    ("outer_diameter = 0.05\n", "outer_diameter = -0.05\n", "[[shaft]] 0: outer_diameter must be >= 0, got -0.05"),
+    ("length = 1.0\n", "length = 0\n", "[[shaft]] 0: length must be > 0, got 0.0"),
+    ("node = 20\n", "node = 21\n", "[[bearing]] 1: node 21 is out of range (0..20)"),
+    ("node = 20\n", "node = 3.0\n", "[[bearing]] 1: node must be an integer, got float 3.0"),
+    ('material = "steel"\n', 'material = "brass"\n',
+     "[[shaft]] 0: material 'brass' is not defined in [materials] (defined: 'steel')"),
+    ('material = "steel"\n', "material = 1\n", "[[shaft]] 0: material must be a string, got integer 1"),
+    ("nu = 0.3\n", "nu = 0.3\nG = 8e10\n", "[materials.steel]: G, nu: exactly one of G and nu is needed, got both"),
+    ("nu = 0.3\n", "", "[materials.steel]: G, nu: exactly one of G and nu is needed, got neither"),
+    ("nu = 0.3\n", "nu = 0.6\n", "[materials.steel]: nu must lie in (-1, 0.5), got 0.6"),
+    ("E = 2.11e11\n", "E = -2.11e11\n", "[materials.steel]: E must be > 0, got -211000000000.0"),
+    ("rho = 7810.0\n", "", "[materials.steel]: missing key 'rho'"),
+    ("rho = 7810.0\n", "rho = 7810.0\ncolour = 'grey'\n", "[materials.steel]: unknown key 'colour'"),
+    ("k = 1e8\n", "k = 1e8\nkvv = 1e8\n", "[[bearing]] 0: k excludes kvv"),
+    ("kww = 1e8\n", "", "[[bearing]] 1: missing key 'kww' (or 'k': isotropic)"),
+    ("k = 1e8\n", "k = [1e8, 2e8]\n", "[[bearing]] 0: k is an array: tabulated coefficients need speed_rpm"),
+    ("k = 1e8\n", "speed_rpm = [0, 1000, 2000]\nk = [1e8, 2e8]\n",
+     "[[bearing]] 0: k must have one value per speed_rpm (3), got 2"),
+    ("k = 1e8\n", "speed_rpm = [0, 1000, 1000]\nk = 1e8\n",
+     "[[bearing]] 0: speed_rpm must be strictly increasing"),
+    ("k = 1e8\n", "speed_rpm = []\nk = 1e8\n", "[[bearing]] 0: speed_rpm must be a non-empty array of numbers"),
+    ("k = 1e8\n", 'speed_rpm = [0, "x"]\nk = 1e8\n', "[[bearing]] 0: speed_rpm must be a number, got string 'x'"),
+    ("k = 1e8\n", "k = 1e8\nc = -1.0\nnode = 1\n", "invalid TOML"),  # a key defined twice
+    (None, "[[seal]]\nnode = 5\nc = 1.0\n", "[[seal]] 0: missing key 'kvv' (or 'k': isotropic)"),
+    (None, "[[support]]\nnode = 0\nfixed = ['v', 'x']\n",
+     "[[support]] 0: fixed names an unknown DOF 'x' (allowed: v, w, B, Gamma)"),
+    (None, "[[support]]\nnode = 0\nfixed = 'v'\n", "[[support]] 0: fixed must be a non-empty array of strings"),
+    (None, "[[support]]\nnode = 0\nfixed = ['v', 'v']\n", "[[support]] 0: fixed names a DOF twice"),
+    (None, "[[support]]\nnode = 0\n", "[[support]] 0: missing key 'fixed'"),
+    (None, "[[disk]]\nnode = 10\nmass = 2.0\npolar_inertia = 0.1\n", "[[disk]] 0: missing key 'diametral_inertia'"),
+    (None, "[[disk]]\nnode = 99\nmass = 2.0\npolar_inertia = 0.1\ndiametral_inertia = 0.05\n",
+     "[[disk]] 0: node 99 is out of range (0..20)"),
+    (None, "[[disk]]\nnode = 1\nmass = -2.0\npolar_inertia = 0.1\ndiametral_inertia = 0.05\n",
+     "[[disk]] 0: mass must be >= 0, got -2.0"),
+    (None, "[[point_mass]]\nnode = 1\nmass = 'heavy'\n", "[[point_mass]] 0: mass must be a number, got string 'heavy'"),
+    (None, "[[point_mass]]\nnode = -1\nmass = 1.0\n", "[[point_mass]] 0: node -1 is out of range (0..20)"),
+    (None, "[[unbalance]]\nnode = 10\n", "[[unbalance]] 0: missing key 'magnitude'"),
+    (None, "[[unbalance]]\nnode = 10\nmagnitude = 1e-4\nphase = 'north'\n",
+     "[[unbalance]] 0: phase must be a number, got string 'north'"),
+    (None, "[[unbalance]]\nnode = 10\nmagnitude = 1e-4\nangle = 3\n", "[[unbalance]] 0: unknown key 'angle'"),
+    (None, "[[distributed_unbalance]]\nshaft = 1\neccentricity = 1e-5\n",
+     "[[distributed_unbalance]] 0: shaft 1 is out of range: there are 1 [[shaft]] tables (0..0)"),
+    (None, "[[distributed_unbalance]]\nshaft = 0\neccentricity = [1e-5, 2e-5, 3e-5]\n",
+     "[[distributed_unbalance]] 0: eccentricity must be a number or [left, right]"),
+    (None, "[[distributed_unbalance]]\nshaft = 0\neccentricity = 1e-5\nphase = [0, 'x']\n",
+     "[[distributed_unbalance]] 0: phase must be a number, got string 'x'"),
+    (None, "[model]\nshear = 'full'\n", "[model]: shear must be one of 'nodal', 'condensed', got 'full'"),
+    (None, "[model]\nname = 3\n", "[model]: name must be a string, got integer 3"),
+    (None, "[model]\nunits = 'SI'\n", "[model]: unknown key 'units'"),
+    (None, "[bearings]\nnode = 3\n", "unknown table 'bearings'"),
+    ("", "disk = 3\n", "disk must be an array of tables ([[disk]]), got integer"),  # "": at the top
+    (None, "[disk]\nnode = 3\n", "disk must be an array of tables ([[disk]]), got table"),
+    ("[[shaft]]\nlength = 1.0\nouter_diameter = 0.05\nmaterial = \"steel\"\nelements = 20\n", "",
+     "missing [[shaft]]: a model needs at least one shaft segment"),
+    ("[materials.steel]\n", "[materials]\nsteel = 3\n", "[materials.steel]: must be a table, got integer 3"),
+    ("rho = 7810.0\n", "rho = 7810.0 kg\n", "invalid TOML: "),
+]
+
+
+@pytest.mark.parametrize("old, new, message", ERRORS, ids=[e[2][:50] for e in ERRORS])
+def test_errors_name_the_file_the_table_and_the_key(tmp_path, old, new, message):
+    if old is None:
+        text = BASE + "\n" + new
+    elif old == "":
+        text = new + BASE
+    else:
+        assert old in BASE
+        text = BASE.replace(old, new, 1)
+    path = write(tmp_path, text)
+    with pytest.raises(ValueError) as caught:
+        load_rotor(path)
+    text = str(caught.value)
+    assert "\n" not in text
+    assert text.startswith(f"{path}: "), text
+    assert message in text, text
+
+
+def test_a_toml_syntax_error_names_the_line(tmp_path):
+    path = write(tmp_path, BASE.replace("rho = 7810.0\n", "rho = = 7810.0\n"))
+    with pytest.raises(ValueError, match=r"rotor\.toml: invalid TOML: .*line 4"):
+        load_rotor(path)
+
+
+def test_a_missing_or_binary_file(tmp_path):
+    with pytest.raises(ValueError, match=r"nowhere\.toml: cannot read the model file"):
+        load_rotor(tmp_path / "nowhere.toml")
+    binary = tmp_path / "binary.toml"
+    binary.write_bytes(b"\xff\xfe\x00")
+    with pytest.raises(ValueError, match=r"binary\.toml: not UTF-8 text"):
+        load_rotor(binary)
+
+
+def test_the_base_model_is_valid(tmp_path):
+    assert load_rotor(write(tmp_path, BASE)).n_nodes == 21
+
+
+# --- export ------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def overhung():
+    return assemble(load_rotor(EXAMPLES / "overhung_tapered.toml"))
+
+
+def test_the_exported_matrices_are_the_system_s(overhung):
+    matrices = system_matrices(overhung)
+    assert set(matrices) == {"M", "C", "K", "G", "KC", "KA"}
+    Kb, Cb = overhung.bearing_matrices(0.0)
+    expected = {"M": overhung.M, "C": Cb + overhung.Dv, "K": overhung.KE + Kb, "G": overhung.G,
+                "KC": overhung.KCv, "KA": overhung.KA}
+    for name, matrix in expected.items():
+        assert abs(matrices[name] - matrix).max() == 0, name
+    assert abs(matrices["KA"]).max() > 0  # the overhang's thrust
+
+
+@pytest.mark.parametrize("fmt", ["npz", "mtx"])
+def test_export_files_read_back_with_scipy(tmp_path, overhung, fmt):
+    written = export_matrices(overhung, tmp_path / "out", format=fmt)
+    names = sorted(p.name for p in written)
+    assert names == sorted([f"{n}.{fmt}" for n in ("M", "C", "K", "G", "KC", "KA")] + ["dofs.csv", "free.csv"])
+    n = overhung.n_dofs
+    for name, matrix in system_matrices(overhung).items():
+        path = tmp_path / "out" / f"{name}.{fmt}"
+        read = sps.load_npz(path) if fmt == "npz" else sps.csr_matrix(scipy.io.mmread(path))
+        assert read.shape == (n, n)
+        np.testing.assert_allclose(read.toarray(), matrix.toarray(), rtol=1e-15 if fmt == "npz" else 1e-12,
+                                   atol=0)
+    with (tmp_path / "out" / "dofs.csv").open(newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert list(rows[0]) == ["index", "node", "dof", "side"]
+    assert [(int(r["index"]), int(r["node"]), r["dof"], r["side"]) for r in rows] == [
+        (r["index"], r["node"], r["dof"], r["side"]) for r in overhung.dofs.rows()]
+    assert [int(r["index"]) for r in rows] == list(range(n))
+    assert {r["dof"] for r in rows} == {"v", "w", "B", "Gamma", "beta", "gamma"}
+    for r in rows:  # the DOF table agrees with the system's own index
+        if r["dof"] in ("v", "w", "B", "Gamma"):
+            assert overhung.dofs.index(int(r["node"]), r["dof"]) == int(r["index"])
+    with (tmp_path / "out" / "free.csv").open(newline="") as handle:
+        free = [int(r["index"]) for r in csv.DictReader(handle)]
+    assert free == overhung.free.tolist()
+
+
+def test_export_of_supports_and_hysteretic_damping(tmp_path):
+    pinned = assemble(load_rotor(EXAMPLES / "pinned_shaft.toml"))
+    export_matrices(pinned, tmp_path, format="npz")
+    with (tmp_path / "free.csv").open(newline="") as handle:
+        free = [int(r["index"]) for r in csv.DictReader(handle)]
+    assert len(free) == pinned.n_dofs - 4
+    assert pinned.dofs.index(0, "v") not in free and pinned.dofs.index(20, "w") not in free
+    hysteretic = assemble(load_rotor(write(tmp_path, FULL)))
+    assert {"CH", "KCH"} <= set(system_matrices(hysteretic))
+    with pytest.raises(ValueError, match="format must be one of npz, mtx"):
+        export_matrices(pinned, tmp_path, format="csv")

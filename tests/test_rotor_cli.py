@@ -1,0 +1,308 @@
+"""The rotor commands of the command line (modes, campbell, unbalance, stability, static,
+export) on the example models, run as ``python -m conegen`` in subprocesses: their JSON,
+their PNG plots, the progress display, and one clean line (exit 2) for a bad model."""
+
+from __future__ import annotations
+
+import csv
+import fcntl
+import json
+import math
+import os
+import pty
+import struct
+import subprocess
+import sys
+import termios
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.sparse as sps
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+PINNED = str(EXAMPLES / "pinned_shaft.toml")
+OVERHUNG = str(EXAMPLES / "overhung_tapered.toml")
+WHIRLS = {"forward", "backward", "mixed"}
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+# One BLAS thread: small dense eigenproblems are many times slower with threads fighting
+# over 2 busy cores.
+ENV = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+pytest.importorskip("conegen.analysis")
+
+
+def conegen(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "conegen", *args], capture_output=True, text=True,
+                          timeout=180, cwd=ROOT, env=env or ENV)
+
+
+def run_json(*args: str) -> dict:
+    result = conegen(*args, "--json")
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+def assert_png(path: Path) -> None:
+    data = path.read_bytes()
+    assert len(data) > 1000 and data.startswith(PNG_SIGNATURE), path
+
+
+def assert_one_line_error(result: subprocess.CompletedProcess, *fragments: str) -> None:
+    assert result.returncode == 2, (result.returncode, result.stderr)
+    assert result.stdout == ""
+    assert result.stderr.endswith("\n") and result.stderr.count("\n") == 1, result.stderr
+    assert "Traceback" not in result.stderr
+    for fragment in fragments:
+        assert fragment in result.stderr, result.stderr
+
+
+@pytest.fixture(scope="module")
+def campbell(tmp_path_factory):
+    plot = tmp_path_factory.mktemp("campbell") / "campbell.png"
+    result = conegen("campbell", PINNED, "--speeds", "0:30000:7", "--json", "--plot", str(plot))
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout), plot, result
+
+
+def test_help_lists_the_rotor_commands():
+    result = conegen("--help")
+    assert result.returncode == 0
+    for command in ("element", "audit", "report", "modes", "campbell", "unbalance", "stability", "static",
+                    "export"):
+        assert command in result.stdout
+    campbell_help = conegen("campbell", "--help").stdout
+    assert "START:STOP:COUNT" in campbell_help and "--plot" in campbell_help
+
+
+def test_campbell_json_of_the_pinned_shaft(campbell):
+    out, _, result = campbell
+    assert set(out) >= {"speed_rpm", "modes", "critical_speeds_rpm"}
+    assert out["speed_rpm"] == [0.0, 5000.0, 10000.0, 15000.0, 20000.0, 25000.0, 30000.0]
+    assert len(out["modes"]) == 7
+    for modes in out["modes"]:
+        assert len(modes) == 12
+        frequencies = [m["frequency_hz"] for m in modes]
+        assert frequencies == sorted(frequencies) and frequencies[0] > 0
+        assert {m["whirl"] for m in modes} <= WHIRLS
+        assert all(set(m) == {"frequency_hz", "whirl", "log_dec"} for m in modes)
+        assert all(abs(m["log_dec"]) < 1e-6 for m in modes)  # undamped
+    # first bending pair, Euler-Bernoulli (pi/2) sqrt(E/rho) d/4 = 102.06 Hz less shear and rotary inertia
+    euler = math.pi / 2 * math.sqrt(2.11e11 / 7810.0) * 0.05 / 4
+    first = out["modes"][0][0]["frequency_hz"]
+    assert 0.99 * euler < first < euler
+    # gyroscopic split: backward below, forward above
+    lowest = out["modes"][-1][:2]
+    assert [m["whirl"] for m in lowest] == ["backward", "forward"]
+    assert lowest[0]["frequency_hz"] < first < lowest[1]["frequency_hz"]
+    critical = out["critical_speeds_rpm"]
+    assert critical == sorted(critical) and len(critical) >= 2
+    assert any(abs(c - 60 * first) < 0.01 * 60 * first for c in critical)  # 1X crossing of the first pair
+    assert result.stderr.startswith("wrote")  # no progress display: stderr is not a terminal
+
+
+def test_campbell_plot_is_a_png(campbell):
+    assert_png(campbell[1])
+
+
+def test_campbell_text_output():
+    result = conegen("campbell", PINNED, "--speeds", "0:10000:2", "--modes", "4")
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert lines[0].startswith("pinned uniform shaft") and "rpm" in lines[1]
+    assert any(line.startswith("critical speed") for line in lines)
+
+
+def test_modes_json_and_mode_shape_plot(tmp_path):
+    plot = tmp_path / "mode.png"
+    out = run_json("modes", OVERHUNG, "--speed", "6000", "--modes", "6", "--plot", str(plot), "--plot-mode", "1")
+    assert out["speed_rpm"] == 6000.0 and len(out["modes"]) == 6
+    frequencies = [m["frequency_hz"] for m in out["modes"]]
+    assert frequencies == sorted(frequencies)
+    for mode in out["modes"]:
+        assert mode["whirl"] in WHIRLS and mode["log_dec"] > 0  # damped bearings: stable
+        assert mode["damping_ratio"] == pytest.approx(-mode["eigenvalue"]["real"] / math.hypot(
+            mode["eigenvalue"]["real"], mode["eigenvalue"]["imag"]))
+        assert mode["frequency_hz"] == pytest.approx(mode["eigenvalue"]["imag"] / (2 * math.pi))
+    assert_png(plot)
+
+
+def test_unbalance_json_and_bode_plot(tmp_path):
+    plot = tmp_path / "bode.png"
+    out = run_json("unbalance", OVERHUNG, "--speeds", "1000:9000:5", "--node", "24", "--node", "8",
+                   "--plot", str(plot))
+    assert out["speed_rpm"] == [1000.0, 3000.0, 5000.0, 7000.0, 9000.0]
+    assert [n["node"] for n in out["nodes"]] == [24, 8]
+    for node in out["nodes"]:
+        assert set(node) == {"node", "v_amplitude_m", "v_phase_deg", "w_amplitude_m", "w_phase_deg", "major_axis_m"}
+        v, w, major = (np.array(node[k]) for k in ("v_amplitude_m", "w_amplitude_m", "major_axis_m"))
+        assert v.shape == w.shape == major.shape == (5,)
+        assert np.all(major >= np.maximum(v, w) * (1 - 1e-12)) and np.all(major <= np.hypot(v, w) * (1 + 1e-12))
+        assert all(-180 <= p <= 180 for p in node["v_phase_deg"] + node["w_phase_deg"])
+    impeller = np.array(out["nodes"][0]["major_axis_m"])
+    assert impeller.argmax() in (2, 3)  # the resonance between 5000 and 7000 rpm (critical speeds ~5200-5800)
+    assert_png(plot)
+
+
+def test_stability_finds_the_internal_damping_onset(tmp_path):
+    plot = tmp_path / "stability.png"
+    out = run_json("stability", str(EXAMPLES / "internal_damping.toml"), "--speeds", "0:15000:6", "--modes", "60",
+                   "--plot", str(plot))
+    # rigid-bearing theory: the onset is the first forward critical speed (~4000 rpm) as c_ext -> 0
+    assert out["onset_rpm"] is not None and 3500 < out["onset_rpm"] < 4500
+    assert out["mode"]["whirl"] == "forward" and abs(out["mode"]["log_dec"]) < 1e-3
+    assert out["speed_rpm"][0] == 0.0 and out["min_log_dec"][-1] < 0 < out["min_log_dec"][0]
+    assert_png(plot)
+    stable = run_json("stability", OVERHUNG, "--speeds", "0:6000:3", "--modes", "6")
+    assert stable["onset_rpm"] is None and stable["mode"] is None
+
+
+def test_static_json():
+    out = run_json("static", PINNED)
+    nodes = out["nodes"]
+    assert len(nodes) == 21 and nodes[0]["v_m"] == 0 and nodes[20]["v_m"] == 0
+    assert min(nodes, key=lambda n: n["v_m"])["node"] == 10 and nodes[10]["v_m"] < 0  # sags in the middle
+    assert abs(nodes[10]["w_m"]) < 1e-15
+    weight = 7810.0 * math.pi * 0.05**2 / 4 * 1.0 * 9.80665
+    reactions = out["reactions"]
+    assert [r["node"] for r in reactions] == [0, 20]
+    assert sum(r["force_v_N"] for r in reactions) == pytest.approx(weight, rel=1e-9)
+    # Euler-Bernoulli mid-span sag 5 w L^4 / (384 E I); shear adds a little
+    sag = 5 * weight * 1.0**3 / (384 * 2.11e11 * math.pi * 0.05**4 / 64)
+    assert sag < -nodes[10]["v_m"] < 1.01 * sag
+
+
+@pytest.mark.parametrize("fmt", ["npz", "mtx"])
+def test_export_command(tmp_path, fmt):
+    result = conegen("export", PINNED, "--out", str(tmp_path / "out"), "--format", fmt)
+    assert result.returncode == 0, result.stderr
+    names = {p.name for p in (tmp_path / "out").iterdir()}
+    assert names == {f"{n}.{fmt}" for n in ("M", "C", "K", "G", "KC", "KA")} | {"dofs.csv", "free.csv"}
+    with (tmp_path / "out" / "dofs.csv").open(newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    if fmt == "npz":
+        M = sps.load_npz(tmp_path / "out" / "M.npz")
+        assert M.shape == (len(rows), len(rows)) and abs(M - M.T).max() < 1e-12 * abs(M).max()
+
+
+BAD = [
+    ("[[shaft]]\nlength = 1.0\n", "bad.toml: [[shaft]] 0: missing key"),
+    ("[materials.steel]\nE = 2e11\nnu = 0.3\nrho = 7800\n[[shaft]]\nlength = 1.0\nouter_diameter = 0.05\n"
+     "material = 'steel'\nelements = 4\n[[bearing]]\nnode = 7\nk = 1e7\n",
+     "bad.toml: [[bearing]] 0: node 7 is out of range (0..4)"),
+    ("[materials.steel]\nE = 2e11\nrho = 7800\n", "bad.toml: [materials.steel]: G, nu: exactly one"),
+    ("[[shaft]\nlength = 1\n", "bad.toml: invalid TOML"),
+]
+
+
+@pytest.mark.parametrize("text, fragment", BAD[1:], ids=["node", "G-nu", "syntax"])
+def test_a_malformed_model_is_one_line_exit_2(tmp_path, text, fragment):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    assert_one_line_error(conegen("campbell", str(path), "--speeds", "0:1000:3", "--json"), fragment)
+
+
+def in_process(capsys, *args: str) -> subprocess.CompletedProcess:
+    """``conegen.cli.main`` in this process (cheaper than a subprocess), as a CompletedProcess."""
+    from conegen.cli import main
+
+    try:
+        code = main(list(args))
+    except SystemExit as exit_:
+        code = exit_.code
+    out, err = capsys.readouterr()
+    return subprocess.CompletedProcess(args, code, out, err)
+
+
+@pytest.mark.parametrize("command", ["modes", "campbell", "unbalance", "stability", "static", "export"])
+def test_every_rotor_command_reports_a_malformed_model(tmp_path, capsys, command):
+    path = tmp_path / "bad.toml"
+    path.write_text(BAD[0][0])
+    extra = {"modes": ["--speed", "0"], "campbell": ["--speeds", "0:1:2"], "unbalance": ["--speeds", "0:1:2",
+             "--node", "0"], "stability": ["--speeds", "0:1:2"], "static": [], "export": ["--out", str(tmp_path)]}
+    result = in_process(capsys, command, str(path), *extra[command])
+    assert_one_line_error(result, f"conegen {command}: ", BAD[0][1])
+
+
+def test_bad_command_line_values_are_one_line_exit_2(tmp_path, capsys):
+    assert_one_line_error(conegen("campbell", PINNED, "--speeds", "0:1000"), "START:STOP:COUNT")
+    for args, fragment in [
+            (("unbalance", PINNED, "--speeds", "0:1000:2", "--node", "21"), "--node 21: out of range (0..20)"),
+            (("modes", str(tmp_path / "missing.toml"), "--speed", "0"), "missing.toml: cannot read the model file"),
+            (("campbell", PINNED, "--speeds", "0:1000:2", "--plot", "x.svg"), ".png"),
+            (("campbell", PINNED, "--speeds", "1000:0:3"), "STOP must be >= START"),
+            (("campbell", PINNED, "--speeds", "0:1000:x"), "START:STOP:COUNT"),
+            (("campbell", PINNED, "--speeds", "0:1000:2", "--modes", "0"), "must be >= 1"),
+            (("modes", PINNED, "--speed", "fast"), "not a number"),
+            (("export", PINNED, "--out", str(tmp_path), "--format", "csv"), "invalid choice")]:
+        assert_one_line_error(in_process(capsys, *args), fragment)
+
+
+def test_negative_numbers_on_the_command_line(capsys):
+    """``--gravity-v -1e1`` is a value, not an option (the CLI's negative-number handling)."""
+    result = in_process(capsys, "static", PINNED, "--gravity-v", "-1e1", "--json")
+    assert result.returncode == 0 and json.loads(result.stdout)["gravity_m_s2"] == [-10.0, 0.0]
+
+
+def test_without_matplotlib_the_plot_is_one_line_exit_2(tmp_path):
+    fake = tmp_path / "matplotlib"
+    fake.mkdir()
+    (fake / "__init__.py").write_text("raise ImportError('no matplotlib here')\n")
+    env = {**ENV, "PYTHONPATH": os.pathsep.join([str(tmp_path), str(ROOT / "src")])}
+    result = conegen("campbell", PINNED, "--speeds", "0:1000:2", "--plot", str(tmp_path / "c.png"), env=env)
+    assert_one_line_error(result, "install conegen[plot]")
+    assert not (tmp_path / "c.png").exists()
+
+
+def test_progress_only_on_a_terminal():
+    """stderr a pseudo-terminal: a progress display there, stdout still plain JSON."""
+    controller, terminal = pty.openpty()
+    fcntl.ioctl(terminal, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # a 100-column terminal
+    try:
+        result = subprocess.run([sys.executable, "-m", "conegen", "unbalance", PINNED, "--speeds", "0:20000:4",
+                                 "--node", "10", "--json"], stdout=subprocess.PIPE, stderr=terminal, cwd=ROOT,
+                                env=ENV, timeout=180)
+        os.close(terminal)
+        terminal = None
+        chunks = []
+        while True:
+            try:
+                chunk = os.read(controller, 4096)
+            except OSError:
+                break
+            if not chunk:
+                break
+            chunks.append(chunk)
+    finally:
+        if terminal is not None:
+            os.close(terminal)
+        os.close(controller)
+    assert result.returncode == 0
+    assert len(json.loads(result.stdout)["speed_rpm"]) == 4
+    shown = b"".join(chunks).decode(errors="replace")
+    assert "\r" in shown and ("4/4" in shown or "unbalance" in shown), shown
+
+
+def test_the_plot_functions_in_process(tmp_path):
+    """conegen.plots on results of conegen.analysis directly: log decrements of a Campbell
+    (by whirl), a mode shape given on the free DOFs, a Stability without its speeds."""
+    from conegen import analysis, plots
+    from conegen.model_file import load_rotor
+    from conegen.system import assemble
+
+    system = assemble(load_rotor(PINNED))
+    result = analysis.campbell(system, [0.0, 100.0], k=4)  # below the first critical: no crossing to refine
+    plots.plot_stability(result, tmp_path / "log_dec.png")
+    mode = analysis.modes(system, 100.0, k=2).modes[0]
+    free_shape = type(mode)(mode.eigenvalue, mode.frequency_hz, mode.log_dec, mode.damping_ratio, mode.whirl,
+                            mode.shape[system.free])
+    plots.plot_mode_shape(system, free_shape, tmp_path / "shape.png")
+    stable = analysis.Stability(None, None, np.array([0.1, 0.05]))
+    plots.plot_stability(stable, tmp_path / "stable.png", speeds_rad_s=[0.0, 100.0])
+    for name in ("log_dec", "shape", "stable"):
+        assert_png(tmp_path / f"{name}.png")
+    with pytest.raises(ValueError, match="speeds_rad_s"):
+        plots.plot_stability(stable, tmp_path / "x.png")
+    with pytest.raises(ValueError, match="PNG"):
+        plots.plot_campbell(result, tmp_path / "campbell.pdf")
