@@ -22,9 +22,10 @@ A is singular there, a free rotor). ``solver="auto"``: dense up to DENSE_LIMIT =
 free DOFs. Either way each reported root is then refined by one shift-invert step
 at itself (``_refine``), which makes the two solvers agree to ~1e-10.
 
-Threads: for models up to DENSE_LIMIT free DOFs, ``modes`` and ``campbell`` hold BLAS to
-one thread while they run (threadpoolctl; restored afterwards): OpenBLAS
-threads on matrices of a few hundred rows are slower, on a loaded machine 10-40x slower.
+Threads: ``modes`` and ``campbell`` hold BLAS to one thread while they run (threadpoolctl;
+restored afterwards), except for an explicit dense solve above DENSE_LIMIT: OpenBLAS threads
+on matrices of a few hundred rows (the dense pencil of a small model; ARPACK's Ritz
+problems, dneupd, for every size) are slower, on a loaded machine 10-40x slower.
 
 A mode is underdamped when Im lambda > 0 (its conjugate root is dropped) and its
 damping ratio is below MAX_DAMPING_RATIO = 0.999 (overdamped roots made slightly
@@ -85,6 +86,8 @@ Solver = Literal["auto", "dense", "sparse"]
 Frame = Literal["fixed", "rotating"]
 #: Free DOFs up to which ``solver="auto"`` takes the dense eigensolver.
 DENSE_LIMIT = 400
+#: Relative accuracy asked of ARPACK; each root is then refined by a shift-invert step (``_refine``).
+ARPACK_TOL = 1e-10
 #: Relative amplitude (|V|^2 + |W|^2 over the largest) of the nodes that vote on the whirl.
 WHIRL_AMPLITUDE = 1e-4
 #: |Im(V conj W)| / (|V|^2 + |W|^2) below which a node's orbit is a straight line (no vote).
@@ -320,7 +323,7 @@ def _refine(M, C, K, lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, np.nda
     (K + s C + s^2 M) y1 = -b2 - (C + s M) b1, y2 = b1 + s y1 (s = lambda0)."""
     if lam.size == 0:
         return lam, X
-    with _one_thread() if M.shape[0] <= DENSE_LIMIT else contextlib.nullcontext():
+    with _one_thread():
         return _refine_steps(M, C, K, lam, X)
 
 
@@ -374,7 +377,7 @@ def _sparse_eig(M, C, K, count: int, sigma: complex = 0.0) -> tuple[np.ndarray, 
     count = min(count, 2 * n - 2)
     ncv = min(2 * n, max(2 * count + 1, 40))
     start = np.cos(np.arange(2 * n) + 0.5).astype(dtype)  # a fixed start vector: reproducible
-    mu, Z = spla.eigs(op, k=count, which="LM", ncv=ncv, tol=0.0, maxiter=100 * 2 * n, v0=start)
+    mu, Z = spla.eigs(op, k=count, which="LM", ncv=ncv, tol=ARPACK_TOL, maxiter=100 * 2 * n, v0=start)
     with np.errstate(divide="ignore", invalid="ignore"):
         return sigma + 1.0 / mu, Z[:n]
 
@@ -466,13 +469,15 @@ def modes(system: RotorSystem, speed: float, k: int = 12, *, solver: Solver = "a
         raise ValueError(f"k: must be >= 1 ({k!r})")
     if solver not in ("auto", "dense", "sparse"):
         raise ValueError(f"solver: expected 'auto', 'dense' or 'sparse', got {solver!r}")
-    with _small(system):
+    with _blas_threads(system, solver):
         return _modes(system, float(speed), k, solver, frame)
 
 
-def _small(system: RotorSystem):
-    """One BLAS thread for the whole analysis of a small model (see ``_one_thread``)."""
-    return _one_thread() if system.free.size <= DENSE_LIMIT else contextlib.nullcontext()
+def _blas_threads(system: RotorSystem, solver: str):
+    """One BLAS thread for an analysis (see ``_one_thread``), but for a dense solve of a large model."""
+    if solver == "dense" and system.free.size > DENSE_LIMIT:
+        return contextlib.nullcontext()
+    return _one_thread()
 
 
 def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -> ModalResult:
@@ -551,7 +556,7 @@ def campbell(system: RotorSystem, speeds: Sequence[float], k: int = 12, *, order
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or speeds.size < 1 or np.any(np.diff(speeds) <= 0):
         raise ValueError("speeds: a 1-D increasing array")
-    with _small(system):
+    with _blas_threads(system, "auto"):
         return _campbell(system, speeds, k, tuple(float(o) for o in orders), progress)
 
 

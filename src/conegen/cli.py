@@ -471,21 +471,18 @@ def _finite(text: str) -> float:
     return value
 
 
-def _positive_integer(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from error
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1: {text!r}")
-    return value
-
-
 def _integer(text: str) -> int:
     try:
         return int(text)
     except ValueError as error:
         raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from error
+
+
+def _positive_integer(text: str) -> int:
+    value = _integer(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1: {text!r}")
+    return value
 
 
 def _png(text: str) -> Path:
