@@ -126,7 +126,7 @@ def fields(item):
     """The dataclass fields of a model item, label and cache left out, arrays as lists."""
     out = {}
     for f in dataclasses.fields(item):
-        if f.name in ("label", "_cache"):
+        if f.name == "label":
             continue
         value = getattr(item, f.name)
         if dataclasses.is_dataclass(value):

@@ -17,7 +17,7 @@ strain is continuous; see ``Rotor.shear_breaks``).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from typing import Literal
 
@@ -297,7 +297,6 @@ class Rotor:
     distributed_unbalances: tuple[DistributedUnbalance, ...] = ()
     shear: ShearForm = "nodal"
     name: str = "rotor"
-    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for key in ("segments", "disks", "bearings", "point_masses", "supports", "unbalances",
