@@ -6,8 +6,13 @@ PY     := $(VENV)/bin/python
 # The venv has no pip of its own: the system pip installs into it (fast to create).
 PIP    := $(PYTHON) -m pip --python $(PY)
 DERIVE := $(VENV)/.derive-stamp
+MAIN   := $(VENV)/.main-stamp
 STAMP  := $(VENV)/.installed-stamp
 REPORT := build/report
+CACHE  := build/cache
+# The verification `make` runs: every kernel (NumPy, C) against exact rational evaluation of the
+# symbolic matrices and against independent quadrature, and the cylinder / Euler-Bernoulli limits.
+VERIFY_TESTS = tests/test_kernels.py tests/test_quadrature.py tests/test_limits.py
 # The derivation's build-time requirements, from pyproject.toml's "derive" extra.
 DERIVE_REQUIREMENTS = $(shell $(PYTHON) -c "import tomllib; print(' '.join(repr(r) for r in tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['derive']))")
 
@@ -23,6 +28,11 @@ $(DERIVE): pyproject.toml | $(PY)
 	$(PIP) install --quiet --no-compile $(DERIVE_REQUIREMENTS)
 	touch $@
 
+# What `make` needs: the package, the paper's examples (scikit-fem, matplotlib, markdown), pytest.
+$(MAIN): pyproject.toml $(DERIVE)
+	$(PIP) install --quiet -e '.[paper,check]'
+	touch $@
+
 # The package and everything the tests and benchmarks use.
 $(STAMP): pyproject.toml $(DERIVE)
 	$(PIP) install --quiet -e '.[test]'
@@ -34,17 +44,18 @@ generate: $(DERIVE)
 check-generated: $(DERIVE)
 	$(PY) -m derive check
 
-audit: $(STAMP)
+audit: $(MAIN)
 	mkdir -p $(REPORT)
-	$(VENV)/bin/conegen audit --markdown $(REPORT)/audit.md --json-out $(REPORT)/audit.json
+	$(VENV)/bin/conegen audit --json-out $(REPORT)/audit.json
 
-verify: $(STAMP)
-	$(PY) -m pytest -q -p no:cacheprovider
+verify: $(MAIN)
+	$(PY) -m derive check
+	$(PY) -m pytest -q -p no:cacheprovider $(VERIFY_TESTS)
 
-report: $(STAMP)
-	mkdir -p $(REPORT)
-	$(VENV)/bin/conegen report --out $(REPORT)/report.md
-	@echo "report written to $(REPORT)/report.md"
+# The paper's three examples and the audit: build/report/ (report.md, report.html, results.json,
+# figures). The elasticity solves are cached in $(CACHE); `make report RECOMPUTE=1` redoes them.
+report: $(MAIN)
+	$(VENV)/bin/conegen report --out $(REPORT) --cache $(CACHE) $(if $(RECOMPUTE),--recompute)
 
 test: $(STAMP)
 	$(PY) -m derive check

@@ -41,8 +41,10 @@ Equations of motion of one element in fixed coordinates (Nelson 1980 form):
 
 In rotating coordinates (q = R p) the translational kinetic energy
 1/2 int mu A |p' + Omega N p|^2 has the cross term Omega p'^T MTC p with
-MTC = 2 int mu A psi^T N psi ds = 2 [N][MT], the matrix the seed prints under
-[MT]; the rotatory analogue 2 [N][MR] is G itself (I_p = 2 I).
+MTC = 2 int mu A psi^T N psi ds = 2 [N][MT], the matrix the seed's [MT] listing
+matches (all members but the misprinted (6,5)) under the best reading of its
+illegible prefactor, mu A_i l / 9!; read as mu A_i l / (2 9!), the listing is
+[N][MT] (``conegen audit``). The rotatory analogue 2 [N][MR] is G itself (I_p = 2 I).
 
 Every matrix is a bilinear form c int_0^l L^T W C R ds of two field rows L, R
 (a shape-function matrix or its s-derivative), a 2 x 2 coupling C (identity, or
@@ -109,7 +111,8 @@ TERMS: tuple[Term, ...] = (
          "Omega int mu A (v w_t - w v_t) ds, the cross term of 1/2 int mu A |p_t + Omega N p|^2",
          "mu*A_i", r"\mu A_i",
          area_shape, kin.PSI, kin.PSI, kin.N_PAIR, "skew", scale=2,
-         reference="rotating-frame kinetic energy; the seed's listing under MT (2 [N][MT])"),
+         reference="rotating-frame kinetic energy; the seed's listing under MT (2 [N][MT] "
+                   "under the best reading of its illegible prefactor)"),
     Term("KB", "Element bending stiffness matrix", "",
          "1/2 int E I (B_s^2 + Gamma_s^2) ds", "E*I_i", r"E I_i",
          inertia_shape, _ds(kin.PHI), _ds(kin.PHI), IDENTITY, "symmetric",

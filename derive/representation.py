@@ -5,7 +5,8 @@ M = (physical constant) l^p / D, then every nonzero entry as M l^k times a
 polynomial with integer coefficients in the section coefficients (a1, a2 or
 d1..d4; for the unbalance vectors, the end eccentricities times those).
 D = (n + 1)! for the highest power n of xi in the term's integrands, the
-convention of the printed matrices (9! for the masses, 7! for the unbalance);
+convention the printed coefficients follow (9! for the masses, 7! for the
+unbalance; the printed prefactor lines themselves are illegible, see ``conegen audit``);
 p is the lowest power of l over the entries.
 
 ``groups`` gathers entries equal up to sign, the array format's

@@ -14,6 +14,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import scipy.linalg
+import scipy.optimize
 import scipy.sparse as sps
 import scipy.sparse.linalg
 from reference.timoshenko_pinned import (
@@ -488,3 +489,119 @@ def test_mode_normalisation_and_response_orbit():
     line = an.Response(np.array([1.0]), (0,), np.array([[3.0j]]), np.array([[0j]]))
     assert line.major_axis[0] == pytest.approx(3.0) and line.minor_axis[0] == pytest.approx(0.0)
     assert line.v_phase_deg[0] == pytest.approx(90.0)
+
+
+# --------------------------------------------------------------------------- 7. sweeps by continuation
+
+def _tapered_bearing_rotor(elements: int = 40, bearings=None) -> Rotor:
+    """A tapered hollow shaft with two disks and two anisotropic, cross-coupled damped bearings
+    (the benchmark rotor of bench/rotor.py, smaller): condensed shear, 4 x 41 - 0 free DOFs."""
+    a, c = round(0.3 * elements), round(0.3 * elements)
+    b = elements - a - c
+    segments = (Segment(0.45, (0.06, 0.09), (0.02, 0.04), STEEL, a), Segment(0.60, 0.09, 0.04, STEEL, b),
+                Segment(0.45, (0.09, 0.05), (0.04, 0.0), STEEL, c))
+    if bearings is None:
+        bearings = (Bearing(2, [[3.0e7, 2.0e6], [-1.0e6, 5.0e7]], [[4.0e3, 1.0e2], [1.0e2, 6.0e3]]),
+                    Bearing(elements - 2, [[1.5e7, 0.0], [0.0, 2.5e7]], [[2.0e3, 0.0], [0.0, 3.0e3]]))
+    return Rotor(segments, disks=(Disk(a, 25.0, 0.40, 0.22), Disk(a + b, 15.0, 0.20, 0.11)),
+                 bearings=bearings, shear="condensed")
+
+
+def _counting_sweep(monkeypatch) -> list:
+    sweeps = []
+    original = an._Sweep.__init__
+
+    def init(self, *args, **kwargs):
+        original(self, *args, **kwargs)
+        sweeps.append(self)
+    monkeypatch.setattr(an._Sweep, "__init__", init)
+    return sweeps
+
+
+@pytest.mark.parametrize("shear", ["condensed", "nodal"])
+def test_campbell_by_continuation_equals_modes_at_every_speed(monkeypatch, shear):
+    """A Campbell sweep computes each speed by continuation (Rayleigh-Ritz on the previous
+    speed's modes, then the refinement of ``modes``): at every speed its modes are those of
+    ``modes`` at that speed, frequencies to 1e-9 relative and log decrements to 1e-9
+    (observed ~1e-11: both are refined to the backward error ~1e-12 of the pencil), and the
+    continuation was really used (every speed after the first)."""
+    sweeps = _counting_sweep(monkeypatch)
+    system = assemble(replace(_tapered_bearing_rotor(), shear=shear))
+    speeds = np.linspace(0.0, 1300.0, 14)
+    result = an.campbell(system, speeds, k=8, orders=())
+    assert sweeps[0].continued == speeds.size - 1 and sweeps[0].solved == 1
+    for i, speed in enumerate(speeds):
+        reference = an.modes(system, speed, 8)
+        order = np.argsort(result.frequency_hz[i])
+        np.testing.assert_allclose(result.frequency_hz[i][order], reference.frequency_hz, rtol=1e-9)
+        np.testing.assert_allclose(result.log_dec[i][order], [m.log_dec for m in reference.modes], atol=1e-9)
+        assert list(result.whirl[i][order]) == [m.whirl for m in reference.modes]
+
+
+def test_campbell_continuation_falls_back_where_the_modes_jump(monkeypatch):
+    """Bearings whose stiffness jumps 1e5 -> 1e9 N/m between two samples (a speed table): the
+    modes change beyond what continuation accepts, the sweep solves that speed in full (one more
+    full solve), and every speed has the 10 modes of ``modes``. With the checks disabled
+    (CONTINUATION_STEP, CONTINUATION_TOL, and no margin), the continued sweep gives other
+    frequencies there: the checks are what keeps the sweep right. (The Campbell tracks of such a
+    jump follow shapes, not the lowest modes: the sweep's candidates are compared.)"""
+    table = [0.0, 500.0, 510.0, 2000.0]
+    soft, stiff = np.diag([1e5, 1e5]), np.diag([1e9, 1e9])
+    stiffness = [soft, soft, stiff, stiff]
+    damping = [np.diag([1e2, 1e2])] * 4
+    bearings = (Bearing(2, stiffness, damping, speeds=table), Bearing(38, stiffness, damping, speeds=table))
+    system = assemble(_tapered_bearing_rotor(bearings=bearings))
+    speeds = np.array([0.0, 250.0, 500.0, 510.0, 800.0])
+
+    def sweep() -> tuple[an._Sweep, list[np.ndarray]]:
+        state, carried, found = an._Sweep(system, 10), None, []
+        for speed in speeds:
+            result, carried = state.modes(speed, carried)
+            found.append(np.sort([m.frequency_hz for m in result]))
+        return state, found
+
+    state, found = sweep()
+    assert state.solved == 2 and state.continued == 3
+    for speed, frequencies in zip(speeds, found):
+        np.testing.assert_allclose(frequencies, an.modes(system, speed, 10).frequency_hz, rtol=1e-9)
+    monkeypatch.setattr(an, "CONTINUATION_STEP", 1e300)
+    monkeypatch.setattr(an, "CONTINUATION_TOL", 1e300)
+    monkeypatch.setattr(an, "CONTINUATION_MARGIN", 0)  # keep = count: no margin test
+    state, unchecked = sweep()
+    assert state.solved == 1
+    assert not np.allclose(unchecked[3], found[3], rtol=1e-6)
+
+
+def test_campbell_critical_speeds_equal_a_search_on_full_solves():
+    """The critical speeds of the sweep (brentq on the tracked mode, continued from the
+    bracket's left sample) equal a brentq of 2 pi f - Omega on ``modes`` (full solves, the mode
+    chosen by MAC), to 1e-9 relative."""
+    system = assemble(_tapered_bearing_rotor())
+    speeds = np.linspace(100.0, 1300.0, 13)
+    result = an.campbell(system, speeds, k=6)
+    assert result.critical_speeds
+    for c in result.critical_speeds:
+        i = np.searchsorted(speeds, c.speed) - 1
+        left = an.modes(system, speeds[i], 10).modes
+        shape = min(left, key=lambda m: abs(m.frequency_hz - result.frequency_hz[i, c.mode])).shape
+
+        def gap(speed: float) -> float:
+            mode = max(an.modes(system, speed, 10).modes, key=lambda m: an.mac(m.shape, shape))
+            return abs(mode.eigenvalue.imag) - speed
+
+        exact = scipy.optimize.brentq(gap, speeds[i], speeds[i + 1], xtol=1e-13 * speeds[i + 1], rtol=1e-14)
+        assert c.speed == pytest.approx(exact, rel=1e-9)
+
+
+@pytest.mark.parametrize("fraction", [0.0, 1.0])
+def test_pencil_band_and_sparse_factorisations_agree(monkeypatch, fraction):
+    """The banded LAPACK factorisation of K + s C + s^2 M (the default: the node order is
+    banded) and SuperLU (BAND_FRACTION = 0 forces it) give the modes of the dense solver to
+    1e-10 (sparse solver, 400+ free DOFs)."""
+    monkeypatch.setattr(an, "BAND_FRACTION", fraction)
+    system = assemble(_tapered_bearing_rotor(elements=101))
+    assert an._Pencil(*system.fixed_frame(0.0)).banded == (fraction > 0)
+    sparse = an.modes(system, 700.0, 6, solver="sparse")
+    dense = an.modes(system, 700.0, 6, solver="dense")
+    np.testing.assert_allclose(sparse.frequency_hz, dense.frequency_hz, rtol=1e-10)
+    np.testing.assert_allclose([m.log_dec for m in sparse.modes], [m.log_dec for m in dense.modes], atol=1e-9)

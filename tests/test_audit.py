@@ -2,7 +2,8 @@
 
 The audit itself runs on exact integers; these tests pin what it concludes and
 check that it can fail: a planted digit error becomes a mismatch, an unneeded
-correction is refused, and every non-exact line carries its reasons.
+correction is refused, every non-exact line carries its reasons, illegible text
+is counted apart, and an index read from a letter is a listed correction.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import copy
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -17,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from conegen import audit
+from conegen import report as report_md
 
 SEED = Path(__file__).resolve().parents[1].parent / "shared" / "seed" / "000_128c8d41b6a95b19.txt"
 
@@ -39,10 +42,17 @@ def _transforms(transcription: dict) -> dict:
     return {listing["matrix"]: listing["transform"] for listing in transcription["listing"]}
 
 
+ILLEGIBLE = {"phi.row1", "phi.row2", "phi1", "chi2", "d2", "d3", "d4",
+             "MT.prefactor", "MR.prefactor", "Q.prefactor"}
+
+
 def test_no_mismatch_and_expected_verdicts(report: dict) -> None:
     summary = report["summary"]
     assert summary["mismatch"] == 0
-    assert summary == {"exact": 29, "ocr_corrected": 23, "systematic": 11, "misprint": 3, "mismatch": 0}
+    assert summary == {"exact": 24, "ocr_corrected": 20, "illegible": 10, "systematic": 9,
+                       "misprint": 3, "mismatch": 0}
+    assert report["summary_by_group"]["entries"] == {
+        "exact": 14, "ocr_corrected": 15, "illegible": 0, "systematic": 9, "misprint": 3, "mismatch": 0}
     status = {e["id"]: e["status"] for e in report["entries"]}
     assert status["MR.1"] == "exact"
     assert status["MR.9"] == "ocr-corrected"  # 48684 -> 48384
@@ -50,12 +60,71 @@ def test_no_mismatch_and_expected_verdicts(report: dict) -> None:
     assert status["MT.1"] == "misprint" and status["Q.1"] == "misprint" and status["Q.2"] == "misprint"
 
 
+def test_summary_adds_up(report: dict) -> None:
+    entries, summary, by_group = report["entries"], report["summary"], report["summary_by_group"]
+    assert list(summary) == [s.replace("-", "_") for s in audit.STATUSES]
+    assert sum(summary.values()) == len(entries) == 66
+    for key, count in summary.items():
+        assert sum(group[key] for group in by_group.values()) == count, key
+    for name, group in by_group.items():
+        assert sum(group.values()) == sum(e["group"] == name for e in entries), name
+    assert sum(by_group["entries"].values()) == sum(e["kind"] == "entry" for e in entries) == 41
+    listed = report["corrections"]
+    textual = [c for e in entries for c in e["corrections"] if "from" in c]
+    assert listed["total"] == len(textual) == sum(listed["by_status"].values()) == 44
+    assert listed["by_status"]["illegible"] == 13 and listed["index_glyph"] == 11 and listed["all_necessary"]
+
+
+def test_illegible_lines_are_counted_apart_with_reasons(report: dict) -> None:
+    illegible = [e for e in report["entries"] if e["status"] == "illegible"]
+    assert {e["id"] for e in illegible} == ILLEGIBLE
+    assert report["summary"]["illegible"] == len(ILLEGIBLE)
+    for entry in illegible:
+        reason = entry["illegible"]
+        assert re.search(r"\b(lost|illegible|cut)\b", reason) and "derived" in reason, entry["id"]
+    # Nothing else carries a reason of text lost to the derivation.
+    assert all("illegible" not in e for e in report["entries"] if e["status"] != "illegible")
+
+
+def test_a_wrong_fill_in_of_an_illegible_line_is_a_mismatch(transcription: dict) -> None:
+    line = _line(transcription, "chi2")
+    line["corrections"][0]["to"] = "1 - xi"
+    assert audit.audit_line(line, _transforms(transcription))["status"] == "mismatch"
+
+
+def test_index_glyphs_are_listed_corrections(report: dict) -> None:
+    entries = {e["id"]: e for e in report["entries"]}
+    glyphs = {e["id"]: [c for c in e["corrections"] if c["kind"] == "index glyph"] for e in entries.values()}
+    glyphs = {k: v for k, v in glyphs.items() if v}
+    assert set(glyphs) == {"MT.10", "MT.11", "Q.1", "Q.2", "Q.6", "Q.8", "Q.9", "Q.10", "Q.11", "Q.12"}
+    assert [c["from"] for c in glyphs["Q.6"]] == ["{Qce}"] and [c["to"] for c in glyphs["Q.8"]] == ["{Qc8}"]
+    for line_id, corrections in glyphs.items():
+        assert entries[line_id]["status"] != "exact", line_id
+        assert all(c["necessary"] for c in corrections), line_id
+    assert entries["Q.6"]["status"] == entries["Q.8"]["status"] == "ocr-corrected"
+
+
+def test_every_index_in_a_reading_is_printed_as_digits(transcription: dict) -> None:
+    """An index the OCR shows as letters must come from a listed correction, never the reading."""
+    for line in transcription["line"]:
+        if line["kind"] != "entry":
+            continue
+        printed = re.sub(r"\s+", "", line["printed"]).replace(".", ",")
+        for side in line["reading"].split(" = "):
+            match = audit._MEMBER.match(side.strip())
+            if match is None or match.group(6) == "?":
+                continue
+            shown = (f"({match.group(2)},{match.group(3)})" if match.group(2)
+                     else f"{match.group(5)}{match.group(6)}")
+            assert shown.lower() in printed.lower(), (line["id"], side)
+
+
 def test_every_non_exact_entry_is_explained(report: dict) -> None:
     for entry in report["entries"]:
         if entry["status"] == "exact":
             assert entry["corrections"] == []
             continue
-        assert entry["corrections"], entry["id"]
+        assert entry["corrections"] or entry["status"] == "illegible", entry["id"]
         for correction in entry["corrections"]:
             if correction["kind"] == "misprint":
                 assert correction["derived_satisfies"] and not correction["printed_satisfies"]
@@ -75,9 +144,11 @@ def test_a_planted_sign_error_is_a_mismatch(transcription: dict) -> None:
     assert audit.audit_line(line, _transforms(transcription))["status"] == "mismatch"
 
 
-def test_an_unneeded_correction_is_refused(transcription: dict) -> None:
-    line = _line(transcription, "MR.6")
-    line["corrections"].append({"from": "(11,1)", "to": "(11,1)", "kind": "digit", "note": "no-op"})
+@pytest.mark.parametrize("line_id", ["MR.6", "Q.1", "d4"])
+def test_an_unneeded_correction_is_refused(transcription: dict, line_id: str) -> None:
+    line = _line(transcription, line_id)
+    text = line["reading"].split()[-1]
+    line["corrections"].append({"from": text, "to": text, "kind": "digit", "note": "no-op"})
     result = audit.audit_line(line, _transforms(transcription))
     assert result["status"] == "mismatch" and "not necessary" in result["problem"]
 
@@ -93,15 +164,46 @@ def test_adopted_layout_scores_best(report: dict) -> None:
     assert layouts["candidates"] == 3072
     assert layouts["tied_with_adopted"] == 1
     assert layouts["best"][0]["adopted"]
+    assert (layouts["adopted"]["matched"], layouts["adopted"]["members"]) == (80, 97)
     assert layouts["best"][1]["matched"] < layouts["adopted"]["matched"]
-    # No plain reading of the MT listing does nearly as well as 2 N MT.
-    assert layouts["best_plain_MT"] < layouts["adopted"]["MT_matched"] // 4
+
+
+def test_mt_listing_under_both_readings_of_its_prefactor(report: dict) -> None:
+    """The factor 2 rests on the illegible prefactor: both readings are scored."""
+    (item,) = report["layouts"]["prefactor_readings"]
+    assert item["line"] == "MT.prefactor"
+    best, alternative = item["readings"]
+    assert best["adopted"] and not alternative["adopted"]
+    assert (best["ratio"], alternative["ratio"]) == ("1", "1/2")
+    scores = [(r["members"], r["two_N_M"], r["N_M"], r["plain_best"]) for r in (best, alternative)]
+    assert scores == [(37, 36, 5, 3), (37, 5, 36, 16)]
+    assert best["two_N_M"] == report["layouts"]["adopted"]["MT_matched"]
+    assert alternative["plain_tied"] == 8
+
+
+def test_summary_markdown_names_readings_counts_and_misprints(report: dict) -> None:
+    text = report_md.audit_summary_markdown(report)
+    summary = report["summary"]
+    all_row = next(row for row in text.splitlines() if row.startswith("| all |"))
+    assert all_row.split("|")[-2].strip() == str(sum(summary.values()))
+    assert f"| illegible | 0 | 3 | 4 | 3 | {summary['illegible']} |" in text
+    assert "44 textual corrections" in text and "11 of the 44 are index glyphs" in text
+    for member in ("(6,5) of the MT listing", "{Qc1} of the Q listing", "{Qc2} of the Q listing"):
+        assert member in text, member
+    assert "Best reading" in text and "as a plain [MT] at best 3" in text
+    assert "`M = mu*A_i*l/(2*9!)`" in text and "as a plain [MT] at best 16" in text
+    assert "| exact | 14 | 0 | 4 | 6 | 24 |" in text  # 14 of the 24 exact lines are matrix entries
 
 
 def test_unprinted_entries_are_listed(report: dict) -> None:
     unprinted = report["unprinted"]
     for name in ("MR", "Qc", "Qs", "MT"):
         assert unprinted[name]["not_shown"] == [], name
+    assert {name: item["misprinted"] for name, item in unprinted.items() if item["misprinted"]} == {
+        "MT": ["(6,5)"], "Qc": ["{Qc1}", "{Qc2}"], "Qs": ["{Qs1}", "{Qs2}"]}
+    text = report_md.audit_markdown(report)
+    assert "all shown; (6,5) only with a misprinted value" in text
+    assert "all shown; {Qc1}, {Qc2} only with a misprinted value" in text
     assert unprinted["MT"]["listing"] == "2 [N][MT]" and unprinted["MT"]["nonzero"] == 36
     assert len(unprinted["KB"]["not_shown"]) == unprinted["KB"]["nonzero"] == 42
     assert len(unprinted["G"]["not_shown"]) == 36
@@ -132,7 +234,7 @@ def test_cli_json_format() -> None:
                             capture_output=True, text=True, check=False)
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
-    assert set(data["summary"]) == {"exact", "ocr_corrected", "systematic", "misprint", "mismatch"}
+    assert list(data["summary"]) == sorted(s.replace("-", "_") for s in audit.STATUSES)
     for entry in data["entries"]:
         assert {"printed", "matrix", "status", "corrections"} <= set(entry)
         assert entry["status"] in audit.STATUSES
@@ -143,7 +245,8 @@ def test_mt_listing_is_the_generated_coriolis_matrix(transcription: dict) -> Non
     for line in transcription["line"]:
         if line["kind"] != "entry" or line["matrix"] != "MT":
             continue
-        plain = audit.check_entry(line["reading"], "MTC", audit.ADOPTED, None)
-        transformed = audit.check_entry(line["reading"], "MT", audit.ADOPTED, "coriolis")
+        reading = audit.layout_reading(line)
+        plain = audit.check_entry(reading, "MTC", audit.ADOPTED, None)
+        transformed = audit.check_entry(reading, "MT", audit.ADOPTED, "coriolis")
         assert (plain.ok, plain.failed) == (transformed.ok, transformed.failed), line["id"]
         assert plain.ok or line["id"] == "MT.1"  # MT.1: the misprinted (6,5)

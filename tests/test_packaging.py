@@ -148,7 +148,7 @@ def collected(process: subprocess.Popen, where: str) -> list[str]:
         process.kill()
         output, _ = process.communicate()
         pytest.fail(f"pytest --collect-only in {where} timed out:\n{output[-3000:]}")
-    summary = re.search(r"^(\d+) tests? collected(?: in [\d.]+s)?$", output, re.M)
+    summary = re.search(r"^(\d+) tests? collected(?: in [\d.]+s(?: \([\d:]+\))?)?$", output, re.M)
     assert process.returncode == 0 and summary, (
         f"pytest --collect-only in {where} exited {process.returncode}:\n{output[-5000:]}")
     assert not re.search(r"\berrors?\b", summary.group(0)) and "ERROR collecting" not in output, output

@@ -15,12 +15,17 @@ Modes: q = x e^{lambda t}; the first-order (state-space) form with z = [x; lambd
 
 solved densely (``scipy.linalg.eig`` of B^-1 A, M by Cholesky) or by sparse shift-invert:
 mu = 1 / (lambda - sigma) are the largest eigenvalues of (A - sigma B)^-1 B
-(``scipy.sparse.linalg.eigs`` on a ``LinearOperator`` whose solve is one ``splu``
-of A - sigma B, a fixed start vector), sigma = 0 (the roots closest to the origin,
-i.e. the lowest frequencies of a lightly damped rotor; shifted off the origin if
-A is singular there, a free rotor). ``solver="auto"``: dense up to DENSE_LIMIT = 400
-free DOFs. Either way each reported root is then refined by one shift-invert step
-at itself (``_refine``), which makes the two solvers agree to ~1e-10.
+(``scipy.sparse.linalg.eigs`` on a ``LinearOperator``, a fixed start vector), sigma = 0
+(the roots closest to the origin, i.e. the lowest frequencies of a lightly damped rotor;
+shifted off the origin if A is singular there, a free rotor). A solve with A - s B
+reduces to one with the quadratic pencil P(s) = K + s C + s^2 M on the n DOFs
+(``_Pencil``), factorised once per shift as a band by LAPACK (the node order along the
+shaft keeps it banded). ``solver="auto"``: dense up to DENSE_LIMIT = 400 free DOFs.
+Either way each reported root is then refined by one shift-invert step at itself
+(``_refine``), which makes the two solvers agree to ~1e-10. Sweeps over speed
+(``campbell``) compute each speed's modes by continuation from the previous speed's
+(``_Sweep``: Rayleigh-Ritz on their span, the same refinement, checks that fall back to
+the full solve), which gives the same modes several times faster.
 
 Threads: ``modes`` and ``campbell`` hold BLAS to one thread while they run (threadpoolctl;
 restored afterwards), except for an explicit dense solve above DENSE_LIMIT: OpenBLAS threads
@@ -76,6 +81,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
 from scipy.optimize import brentq, linear_sum_assignment
 
 from .system import RotorSystem
@@ -88,6 +94,18 @@ Frame = Literal["fixed", "rotating"]
 DENSE_LIMIT = 400
 #: Relative accuracy asked of ARPACK; each root is then refined by a shift-invert step (``_refine``).
 ARPACK_TOL = 1e-10
+#: The pencil K + s C + s^2 M is factorised as a band (LAPACK gbtrf) when its band
+#: (lower + upper + 1 diagonals) is at most this fraction of the DOFs, else by SuperLU.
+BAND_FRACTION = 0.25
+#: Sweeps (``campbell``): modes computed in the span of the previous speed's modes are accepted
+#: when every refined root has a backward error below this (the full solve reaches ~1e-11).
+CONTINUATION_TOL = 1e-9
+#: ... and each refined root lies within this relative distance of its Ritz value.
+CONTINUATION_STEP = 1e-4
+#: Modes carried by a sweep beyond those reported (the margin that keeps the set complete).
+CONTINUATION_MARGIN = 4
+#: Shift-invert steps ``_Sweep.follow`` may take to follow one root to a nearby speed.
+FOLLOW_STEPS = 6
 #: Relative amplitude (|V|^2 + |W|^2 over the largest) of the nodes that vote on the whirl.
 WHIRL_AMPLITUDE = 1e-4
 #: |Im(V conj W)| / (|V|^2 + |W|^2) below which a node's orbit is a straight line (no vote).
@@ -273,10 +291,16 @@ def _normalise(system: RotorSystem, shape_full: np.ndarray) -> np.ndarray:
 
 def _residual(M, C, K, lam: complex, x: np.ndarray) -> float:
     """Backward error of (lambda^2 M + lambda C + K) x = 0."""
-    mx, cx, kx = M @ x, C @ x, K @ x
-    r = np.linalg.norm(lam * lam * mx + lam * cx + kx)
-    scale = abs(lam) ** 2 * np.linalg.norm(mx) + abs(lam) * np.linalg.norm(cx) + np.linalg.norm(kx)
-    return float(r / scale) if scale > 0 else 0.0
+    return float(_residuals(M, C, K, np.array([lam]), x[:, None])[0])
+
+
+def _residuals(M, C, K, lam: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """``_residual`` of each root and column."""
+    mx, cx, kx = M @ X, C @ X, K @ X
+    r = np.linalg.norm(lam * lam * mx + lam * cx + kx, axis=0)
+    scale = (np.abs(lam) ** 2 * np.linalg.norm(mx, axis=0) + np.abs(lam) * np.linalg.norm(cx, axis=0)
+             + np.linalg.norm(kx, axis=0))
+    return np.divide(r, scale, out=np.zeros_like(r), where=scale > 0)
 
 
 _CONTROLLER: list = []
@@ -315,39 +339,92 @@ def _dense_eig_unlimited(M, C, K) -> tuple[np.ndarray, np.ndarray]:
     return lam, Z[:n]
 
 
-def _refine(M, C, K, lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+class _Pencil:
+    """The quadratic pencil P(s) = K + s C + s^2 M of one speed on the free DOFs, and its
+    factorisation at a chosen s: LAPACK's banded LU with partial pivoting (gbtrf / gbtrs)
+    when the DOF order is banded (node by node along a shaft: half-bandwidth 7 condensed,
+    13 nodal; BAND_FRACTION), SuperLU otherwise. The first-order pencil A - s B of the module
+    docstring reduces to it: (A - s B) [z1; z2] = [b1; b2] is
+    P(s) z1 = -b2 - (C + s M) b1, z2 = b1 + s z1 -- n unknowns instead of 2n."""
+
+    def __init__(self, M, C, K):
+        self.M, self.C, self.K = (sps.csr_matrix(a) for a in (M, C, K))
+        self.n = n = self.M.shape[0]
+        parts = [a.tocoo() for a in (self.M, self.C, self.K)]
+        self.lower = max(int(np.max(c.row - c.col, initial=0)) for c in parts)
+        self.upper = max(int(np.max(c.col - c.row, initial=0)) for c in parts)
+        self.banded = self.lower + self.upper + 1 <= BAND_FRACTION * n
+        if self.banded:  # LAPACK band storage: row lower + upper + i - j, column j (gbtrf layout)
+            self.bands = np.zeros((3, 2 * self.lower + self.upper + 1, n))
+            for band, c in zip(self.bands, parts):
+                c.sum_duplicates()
+                band[self.lower + self.upper + c.row - c.col, c.col] = c.data
+
+    def factor(self, s: complex) -> Callable[[np.ndarray], np.ndarray]:
+        """x = P(s)^-1 b (b of shape (n,) or (n, r)); real arithmetic for a real s.
+        ``np.linalg.LinAlgError`` when P(s) is exactly singular."""
+        real = complex(s).imag == 0
+        s = complex(s).real if real else complex(s)
+        if not self.banded:
+            P = (self.K + s * self.C + (s * s) * self.M).astype(float if real else complex).tocsc()
+            try:
+                lu = spla.splu(P)
+            except RuntimeError as error:
+                raise np.linalg.LinAlgError(str(error)) from None
+            if real:
+                return lambda b: (lu.solve(b.real) + 1j * lu.solve(b.imag)) if np.iscomplexobj(b) else lu.solve(b)
+            return lambda b: lu.solve(np.asarray(b, dtype=complex))
+        band_m, band_c, band_k = self.bands
+        ab = band_k + s * (band_c + s * band_m)
+        trf, trs = (lapack.dgbtrf, lapack.dgbtrs) if real else (lapack.zgbtrf, lapack.zgbtrs)
+        lu, pivots, info = trf(ab, self.lower, self.upper, overwrite_ab=1)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"the pencil is singular at s = {s!r}")
+        lower, upper = self.lower, self.upper
+
+        def solve(b: np.ndarray) -> np.ndarray:
+            if real and np.iscomplexobj(b):
+                return trs(lu, lower, upper, b.real, pivots)[0] + 1j * trs(lu, lower, upper, b.imag, pivots)[0]
+            return trs(lu, lower, upper, b, pivots)[0]
+        return solve
+
+    def pivot_ratio(self, s: float) -> float:
+        """min |u_ii| / max |u_ii| of the LU at s (banded; 1 otherwise): ~eps when P(s) is
+        singular to working precision, e.g. K of a free rotor."""
+        if not self.banded:
+            return 1.0
+        ab = self.bands[2] + s * (self.bands[1] + s * self.bands[0])
+        lu, _, info = lapack.dgbtrf(ab, self.lower, self.upper, overwrite_ab=1)
+        diagonal = np.abs(lu[self.lower + self.upper])
+        return 0.0 if info != 0 or diagonal.max() == 0 else float(diagonal.min() / diagonal.max())
+
+
+def _refine(M, C, K, lam: np.ndarray, X: np.ndarray, pencil: _Pencil | None = None
+            ) -> tuple[np.ndarray, np.ndarray]:
     """One shift-invert step per root of the first-order pencil (a computed root carries an
     error ~ eps ||A|| times its condition, ||A|| set by the highest frequency):
     y = (A - lambda0 B)^-1 B z0, mu = z0^H y / z0^H z0, lambda = lambda0 + 1 / mu; the error
-    becomes ~ |error|^2 / gap. The solve is reduced to the n DOFs: with B z0 = [b1; b2],
-    (K + s C + s^2 M) y1 = -b2 - (C + s M) b1, y2 = b1 + s y1 (s = lambda0)."""
+    becomes ~ |error|^2 / gap. The solve is reduced to the n DOFs (``_Pencil``)."""
     if lam.size == 0:
         return lam, X
+    pencil = pencil if pencil is not None else _Pencil(M, C, K)
     with _one_thread():
-        return _refine_steps(M, C, K, lam, X)
+        return _refine_steps(pencil, lam, X)
 
 
-def _refine_steps(M, C, K, lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    lam, X = lam.copy(), X.copy()
-    dense = M.shape[0] <= DENSE_LIMIT
-    if dense:
-        M, C, K = (a.toarray() if sps.issparse(a) else np.asarray(a) for a in (M, C, K))
-    else:
-        M, C, K = (sps.csc_matrix(a, dtype=complex) for a in (M, C, K))
+def _refine_steps(pencil: _Pencil, lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    lam, X = lam.astype(complex), X.astype(complex)
+    # B z0 = [x; s M x] and (A - s B)^-1 of it: P(s) y1 = -(2 s M x + C x), y2 = x + s y1
+    rhs = -(2 * lam * (pencil.M @ X) + pencil.C @ X)
     for j, s in enumerate(lam):
         x = X[:, j]
-        b1, b2 = x, M @ (s * x)
-        rhs = -b2 - (C + s * M) @ b1
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                if dense:
-                    y1 = sla.solve(K + s * C + s * s * M, rhs, check_finite=False)
-                else:
-                    y1 = spla.splu((K + s * C + s * s * M).tocsc()).solve(rhs)
-        except (RuntimeError, np.linalg.LinAlgError):  # singular: lambda0 is a root to working precision
+                y1 = pencil.factor(s)(rhs[:, j])
+                y2 = x + s * y1
+        except np.linalg.LinAlgError:  # singular: lambda0 is a root to working precision
             continue
-        y2 = b1 + s * y1
         z0 = np.concatenate([x, s * x])
         y = np.concatenate([y1, y2])
         mu = np.vdot(z0, y) / np.vdot(z0, z0)
@@ -361,19 +438,25 @@ def _refine_steps(M, C, K, lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, 
 def _sparse_eig(M, C, K, count: int, sigma: complex = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """``count`` roots nearest sigma and their free-DOF eigenvectors, sparse shift-invert."""
     n = M.shape[0]
-    eye = sps.identity(n, format="csc")
-    A = sps.bmat([[None, eye], [-K, -C]], format="csc")
-    B = sps.bmat([[eye, None], [None, M]], format="csc")
-    dtype = complex if np.iscomplexobj(sigma) and sigma.imag != 0 else float
+    pencil = _Pencil(M, C, K)
+    sigma = complex(sigma)
+    if sigma == 0 and pencil.pivot_ratio(0.0) < 1e-13:  # a rigid-body root at 0: shift off it
+        sigma = 1e-3j * math.sqrt(abs(K.diagonal()).max() / abs(M.diagonal()).max())
     try:
-        lu = spla.splu((A - sigma * B).astype(dtype).tocsc())
-    except RuntimeError:  # singular at the shift (a rigid-body root at sigma = 0): shift off it
-        scale = math.sqrt(abs(K.diagonal()).max() / abs(M.diagonal()).max())
-        sigma = complex(sigma) + 1e-3j * scale
-        dtype = complex
-        lu = spla.splu((A - sigma * B).astype(dtype).tocsc())
-    op = spla.LinearOperator((2 * n, 2 * n), matvec=lambda y: lu.solve(np.asarray(B @ y, dtype=dtype)),
-                             dtype=dtype)
+        solve = pencil.factor(sigma)
+    except np.linalg.LinAlgError:
+        sigma += 1e-3j * math.sqrt(abs(K.diagonal()).max() / abs(M.diagonal()).max())
+        solve = pencil.factor(sigma)
+    s = sigma.real if sigma.imag == 0 else sigma
+    dtype = float if sigma.imag == 0 else complex
+    Mc, Cc = pencil.M, pencil.C
+
+    def matvec(y: np.ndarray) -> np.ndarray:  # (A - sigma B)^-1 B y
+        y1, y2 = y[:n], y[n:]
+        z1 = solve(-(Mc @ y2) - Cc @ y1 - s * (Mc @ y1))
+        return np.concatenate([z1, y1 + s * z1])
+
+    op = spla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=dtype)
     count = min(count, 2 * n - 2)
     ncv = min(2 * n, max(2 * count + 1, 40))
     start = np.cos(np.arange(2 * n) + 0.5).astype(dtype)  # a fixed start vector: reproducible
@@ -532,13 +615,145 @@ def _hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str,
     return mode
 
 
+# --------------------------------------------------------------------------- sweeps over speed
+
+@dataclass(frozen=True)
+class _Carried:
+    """What a sweep carries from one speed to the next: the ``keep`` refined roots of smallest
+    |lambda| (ascending |lambda|) and their free-DOF vectors."""
+
+    roots: np.ndarray
+    vectors: np.ndarray
+
+
+class _Sweep:
+    """Modes of a rotor at many speeds (Campbell diagram, critical speeds) by continuation.
+
+    At the first speed (and wherever continuation is refused) the roots come from the full
+    solve of ``modes``. At a next speed the pencil is projected on the span of the real and
+    imaginary parts of the ``keep`` = count + CONTINUATION_MARGIN vectors carried from a
+    neighbouring speed (Rayleigh-Ritz: W^T M W, W^T C W, W^T K W with W orthonormal, solved
+    densely); the ``keep`` Ritz roots of smallest |lambda| are carried on, and the ``count``
+    reported ones are refined on the full pencil by the shift-invert step of ``_refine``
+    (the step the full solve ends with; the margin roots stay Ritz values, the next basis).
+    The result is accepted when (i) every refined root has a backward error below
+    CONTINUATION_TOL, (ii) it lies within CONTINUATION_STEP (relative) of its Ritz value (the
+    Ritz vector was close: the step did not jump to another root), (iii) no two refined roots
+    are one mode (the same root with MAC > 0.99) and (iv) the set is complete with margin,
+    on the assumption that a root not carried moves with speed at most twice as far as the
+    carried ones do: such a root had |lambda| >= the largest carried one, a_max, and enters
+    the lowest ``count`` (|lambda| <= b_count) only by moving more than a_max - b_count,
+    which must exceed twice the largest move of the carried roots (ordered |lambda|).
+    Otherwise the full solve is used at that speed. A sweep over a hysteretic system (the
+    whirl iteration per mode) uses ``modes`` at every speed."""
+
+    def __init__(self, system: RotorSystem, count: int):
+        self.system, self.count = system, count
+        self.keep = count + CONTINUATION_MARGIN
+        self.solver = "dense" if system.free.size <= DENSE_LIMIT else "sparse"
+        self.N = _quarter_free(system)
+        self.continued = 0
+        self.solved = 0
+
+    def modes(self, speed: float, carried: _Carried | None) -> tuple[tuple[Mode, ...], _Carried | None]:
+        """The lowest ``count`` modes at ``speed`` (as ``modes`` lists them) and what to carry on."""
+        if self.system.hysteretic:
+            return modes(self.system, speed, self.count).modes, None
+        M, C, K = self.system.fixed_frame(speed)
+        pencil = _Pencil(M, C, K)
+        found = self._continue(pencil, carried) if carried is not None else None
+        if found is None:
+            self.solved += 1
+            lam, X = _solve(self.system, M, C, K, self.keep, self.solver, self.N)
+            order = np.argsort(np.abs(lam), kind="stable")
+            found = _Carried(lam[order], X[:, order])
+        else:
+            self.continued += 1
+        lam, X = found.roots[:self.count], found.vectors[:, :self.count]
+        order = np.argsort(lam.imag, kind="stable")
+        lam, X = lam[order], X[:, order]
+        X = _split_pairs(lam, X, M, C, K, self.N)
+        return tuple(_make_mode(self.system, l, X[:, j]) for j, l in enumerate(lam)), found
+
+    def tracked(self, speed: float, carried: _Carried | None, reference: np.ndarray) -> Mode:
+        """The mode at ``speed`` among the lowest ``count`` whose shape is closest (MAC) to
+        ``reference`` (a full shape); continued from ``carried``, only that root refined."""
+        free = reference[self.system.free][:, None]
+
+        def pick(X: np.ndarray) -> int:
+            return int(np.argmax(_mac_matrix(free, X)[0]))
+
+        if carried is not None and not self.system.hysteretic:
+            M, C, K = self.system.fixed_frame(speed)
+            pencil = _Pencil(M, C, K)
+            found = self._continue(pencil, carried, only=pick)
+            if found is not None:
+                lam, X = found.roots[:self.count], found.vectors[:, :self.count]
+                j = pick(X)
+                if _residual(pencil.M, pencil.C, pencil.K, lam[j], X[:, j]) <= CONTINUATION_TOL:
+                    self.continued += 1
+                    return _make_mode(self.system, lam[j], X[:, j])
+        candidates, _ = self.modes(speed, None)
+        return max(candidates, key=lambda m: mac(m.shape, reference))
+
+    def follow(self, speed: float, root: complex, shape: np.ndarray) -> complex | None:
+        """The root at ``speed`` reached from the eigenpair (``root``, full ``shape``) of a
+        nearby speed by repeated shift-invert steps of ``_refine`` (quadratic convergence:
+        until a step changes it by <= 1e-13 relative, at most FOLLOW_STEPS), if it ends with a
+        backward error below CONTINUATION_TOL; else None. Cheap (a few band LUs): what the
+        critical-speed search evaluates, its result then checked by ``tracked``."""
+        M, C, K = self.system.fixed_frame(speed)
+        pencil = _Pencil(M, C, K)
+        lam, X = np.array([complex(root)]), shape[self.system.free][:, None].astype(complex)
+        for _ in range(FOLLOW_STEPS):
+            new, X = _refine_steps(pencil, lam, X)
+            converged = abs(new[0] - lam[0]) <= 1e-13 * abs(new[0])
+            lam = new
+            if converged:
+                break
+        if _residual(pencil.M, pencil.C, pencil.K, lam[0], X[:, 0]) > CONTINUATION_TOL:
+            return None
+        return complex(lam[0])
+
+    def _continue(self, pencil: _Pencil, carried: _Carried,
+                  only: Callable[[np.ndarray], int] | None = None) -> _Carried | None:
+        basis = np.hstack([carried.vectors.real, carried.vectors.imag])
+        Q, R, _ = sla.qr(basis, mode="economic", pivoting=True, check_finite=False)
+        diagonal = np.abs(np.diag(R))
+        W = Q[:, diagonal > 1e-10 * diagonal[0]]  # an orthonormal basis of the span (at rest: real modes)
+        Mr, Cr, Kr = (W.T @ (a @ W) for a in (pencil.M, pencil.C, pencil.K))
+        try:
+            lam, Z = _dense_eig_unlimited(Mr, Cr, Kr)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        lam, X = _underdamped(lam, W @ Z, pencil.M, pencil.K)
+        if lam.size < min(self.keep, carried.roots.size):
+            return None
+        nearest = np.argsort(np.abs(lam), kind="stable")[:self.keep]
+        lam, X = lam[nearest], X[:, nearest]
+        before, after = np.abs(carried.roots), np.abs(lam)
+        common = min(before.size, after.size)
+        drift = float(np.max(np.abs(after[:common] - before[:common])))
+        if after.size > self.count and before[-1] - after[self.count - 1] <= 2 * drift:
+            return None
+        chosen = np.arange(min(self.count, lam.size)) if only is None else np.array([only(X[:, :self.count])])
+        ritz = lam[chosen]
+        refined, vectors = _refine_steps(pencil, ritz, X[:, chosen])
+        if np.any(np.abs(refined - ritz) > CONTINUATION_STEP * np.abs(refined)):
+            return None
+        if np.max(_residuals(pencil.M, pencil.C, pencil.K, refined, vectors)) > CONTINUATION_TOL:
+            return None
+        close = np.abs(refined[:, None] - refined[None, :]) <= 1e-8 * np.abs(refined)[:, None]
+        np.fill_diagonal(close, False)
+        if np.any(close & (_mac_matrix(vectors, vectors) > 0.99)):
+            return None
+        lam, X = lam.copy(), X.copy()
+        lam[chosen], X[:, chosen] = refined, vectors
+        order = np.argsort(np.abs(lam), kind="stable")
+        return _Carried(lam[order], X[:, order])
+
+
 # --------------------------------------------------------------------------- Campbell
-
-def _tracked(system: RotorSystem, speed: float, reference: np.ndarray, k: int) -> Mode:
-    """The mode at ``speed`` whose shape is closest (MAC) to ``reference``."""
-    candidates = modes(system, speed, k).modes
-    return max(candidates, key=lambda m: mac(m.shape, reference))
-
 
 def campbell(system: RotorSystem, speeds: Sequence[float], k: int = 12, *, orders: Sequence[float] = (1.0,),
              progress: Callable[[int, int], None] | None = None) -> Campbell:
@@ -546,13 +761,16 @@ def campbell(system: RotorSystem, speeds: Sequence[float], k: int = 12, *, order
     (increasing, rad/s) by shape correlation, not by frequency order: at each speed the
     k + 4 lowest modes are candidates, and the MAC matrix between the tracked shapes at
     the previous speed and the candidates is assigned one to one
-    (``scipy.optimize.linear_sum_assignment`` maximising the total MAC).
+    (``scipy.optimize.linear_sum_assignment`` maximising the total MAC). The modes at each
+    speed are those ``modes`` gives, computed by continuation from the previous speed
+    (``_Sweep``).
 
     Critical speeds: where a tracked mode's frequency crosses the excitation
     order * Omega / 2 pi, bracketed by neighbouring samples (sign change of
     2 pi f(Omega) - order Omega) and refined by ``scipy.optimize.brentq`` on the tracked
-    mode (the candidate with the largest MAC to the bracket's left shape) to
-    ~1e-12 relative. ``progress(i, total)`` is called after each speed."""
+    mode (the candidate with the largest MAC to the bracket's left shape, continued from
+    the bracket's left sample) to ~1e-12 relative. ``progress(i, total)`` is called after
+    each speed."""
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or speeds.size < 1 or np.any(np.diff(speeds) <= 0):
         raise ValueError("speeds: a 1-D increasing array")
@@ -563,25 +781,29 @@ def campbell(system: RotorSystem, speeds: Sequence[float], k: int = 12, *, order
 def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[float, ...],
               progress: Callable[[int, int], None] | None) -> Campbell:
     total = speeds.size
-    first = modes(system, speeds[0], k).modes
+    sweep = _Sweep(system, k + 4)
+    carried: list[_Carried | None] = [None] * total
+    candidates, carried[0] = sweep.modes(speeds[0], None)
+    first = sorted(sorted(candidates, key=lambda m: abs(m.eigenvalue))[:k], key=lambda m: m.eigenvalue.imag)
     K = len(first)
     frequency = np.empty((total, K))
     log_dec = np.empty((total, K))
     whirl = np.empty((total, K), dtype=object)
     macs = np.ones((max(total - 1, 0), K))
     shapes = np.empty((total, K, system.n_dofs), dtype=complex)
+    roots = np.empty((total, K), dtype=complex)
     current = list(first)
 
     def store(i: int, tracked: list[Mode]) -> None:
         for j, m in enumerate(tracked):
             frequency[i, j], log_dec[i, j], whirl[i, j] = m.frequency_hz, m.log_dec, m.whirl
-            shapes[i, j] = m.shape
+            shapes[i, j], roots[i, j] = m.shape, m.eigenvalue
 
     store(0, current)
     if progress is not None:
         progress(1, total)
     for i in range(1, total):
-        candidates = modes(system, speeds[i], K + 4).modes
+        candidates, carried[i] = sweep.modes(speeds[i], carried[i - 1])
         previous = np.array([m.shape for m in current]).T
         table = _mac_matrix(previous, np.array([m.shape for m in candidates]).T)
         rows, cols = linear_sum_assignment(-table)
@@ -609,13 +831,7 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
                     criticals.append(CriticalSpeed(float(speeds[i + 1]), order, j, float(frequency[i + 1, j]),
                                                    str(whirl[i + 1, j])))
                     continue
-                reference = shapes[i, j]
-
-                def g(speed: float, reference: np.ndarray = reference, order: float = order) -> float:
-                    return abs(_tracked(system, speed, reference, K + 4).eigenvalue.imag) - order * speed
-
-                root = brentq(g, speeds[i], speeds[i + 1], xtol=1e-12 * speeds[i + 1], rtol=1e-14)
-                mode = _tracked(system, root, reference, K + 4)
+                root, mode = _critical(sweep, speeds[i:i + 2], roots[i, j], shapes[i, j], carried[i], order)
                 criticals.append(CriticalSpeed(float(root), order, j, mode.frequency_hz, mode.whirl))
     criticals.sort(key=lambda c: (c.speed, c.order, c.mode))
     for array in (frequency, log_dec, whirl, macs):
@@ -623,6 +839,41 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
     speeds = speeds.copy()
     speeds.setflags(write=False)
     return Campbell(speeds, frequency, log_dec, whirl, orders, tuple(criticals), macs)
+
+
+def _critical(sweep: _Sweep, bracket: np.ndarray, root: complex, shape: np.ndarray, carried: _Carried | None,
+              order: float) -> tuple[float, Mode]:
+    """The crossing of order * Omega by a tracked mode inside ``bracket`` (its two samples), the
+    mode known at the left sample (``root``, ``shape``, what was ``carried`` there): brentq on
+    |Im lambda(Omega)| - order Omega with lambda followed from the left sample (``_Sweep.follow``),
+    the root then checked by the shape-tracked mode (``_Sweep.tracked``, Rayleigh-Ritz on the left
+    sample's modes): when following fails or lands on another root (1e-9 relative), brentq is
+    repeated on the tracked mode itself."""
+    low, high = float(bracket[0]), float(bracket[1])
+
+    def followed(speed: float) -> float:
+        lam = sweep.follow(speed, root, shape)
+        if lam is None:
+            raise _FollowFailed
+        return abs(lam.imag) - order * speed
+
+    def tracked(speed: float) -> float:
+        return abs(sweep.tracked(speed, carried, shape).eigenvalue.imag) - order * speed
+
+    try:
+        crossing = brentq(followed, low, high, xtol=1e-12 * high, rtol=1e-14)
+        mode = sweep.tracked(crossing, carried, shape)
+        lam = sweep.follow(crossing, root, shape)
+        if lam is not None and abs(mode.eigenvalue - lam) <= 1e-9 * abs(lam):
+            return crossing, mode
+    except _FollowFailed:
+        pass
+    crossing = brentq(tracked, low, high, xtol=1e-12 * high, rtol=1e-14)
+    return crossing, sweep.tracked(crossing, carried, shape)
+
+
+class _FollowFailed(Exception):
+    """``_Sweep.follow`` did not converge: the critical-speed search tracks by shape instead."""
 
 
 # --------------------------------------------------------------------------- unbalance response

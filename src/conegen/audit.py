@@ -5,19 +5,27 @@ Every printed line of the seed's appendix is transcribed in
 named corrections). Each line is held against the generated coefficient tables
 in exact integer arithmetic and classified:
 
-``exact``          the reading matches as printed;
+``exact``          the reading (the OCR text with glyph readings only) matches;
+``ocr-corrected``  it matches once its named corrections are applied, and each
+                   correction is necessary (leaving any one out fails); a letter
+                   read as an index digit is such a correction ("index glyph");
+``illegible``      part of the line's value is lost or illegible and the reading
+                   takes it from the derivation (the line's ``illegible`` reason
+                   says what and where from): the legible rest matches, the
+                   filled-in part is not evidence;
 ``systematic``     it matches only through the listing's documented transformation
                    (the translational-mass listing is 2 [N][MT]);
-``ocr-corrected``  it matches once its named corrections are applied, and each
-                   correction is necessary (leaving any one out fails);
 ``misprint``       no reading matches, and an independent sum rule holds for the
                    derived value and fails for the printed one;
 ``mismatch``       anything else.
 
-The DOF layout is scored too: every signed permutation of the six DOF kinds
-(orders of v, w, B, Gamma within an end, of the two shear coordinates, and a sign
-for each kind; 3072 layouts) is applied to the derived matrices and the printed
-members that match as read are counted.
+Lines are counted by status and by group (matrix entries, prefactors, shape
+functions, definitions). The DOF layout is scored too: every signed permutation
+of the six DOF kinds (orders of v, w, B, Gamma within an end, of the two shear
+coordinates, and a sign for each kind; 3072 layouts) is applied to the derived
+matrices and the printed members that match as read (index glyphs read as
+digits, no other correction) are counted. A prefactor line with an alternative
+reading has its matrix's lines scored under each reading.
 """
 
 from __future__ import annotations
@@ -30,19 +38,26 @@ import random
 import re
 import tomllib
 from dataclasses import dataclass, field
-from functools import lru_cache
 from fractions import Fraction
+from functools import cache
 from importlib import resources
 
 from .coefficients import ElementTable, ExactEntry, load_tables, raw_tables
 
 N_DOF = 12
-STATUSES = ("exact", "ocr-corrected", "systematic", "misprint", "mismatch")
+STATUSES = ("exact", "ocr-corrected", "illegible", "systematic", "misprint", "mismatch")
+#: Group of each line kind, in the order the summary counts them.
+GROUPS = {"entry": "entries", "prefactor": "prefactors", "shape-function": "shape functions",
+          "shape-row": "shape functions", "section": "definitions", "quarter-turn": "definitions",
+          "statement": "definitions"}
+#: The factor of the Coriolis listing transform P = 2 N M.
+CORIOLIS_FACTOR = 2
 
 # ---------------------------------------------------------------- transcription
 
 
 def load_transcription() -> dict:
+    """The transcription of the printed appendix (data/printed_appendix.toml)."""
     data = resources.files("conegen").joinpath("data/printed_appendix.toml").read_bytes()
     return tomllib.loads(data.decode("utf-8"))
 
@@ -101,7 +116,8 @@ def derived_entry(table: ElementTable, row: int, col: int, layout: Layout,
     """The derived entry at printed (row, col) under a layout and a listing transform."""
     if transform == "coriolis":
         # P = 2 N M: row 2k of P is 2 M(2k-1, :); row 2k-1 is -2 M(2k, :).
-        partner, factor = (row - 1, 2) if row % 2 == 0 else (row + 1, -2)
+        partner, factor = ((row - 1, CORIOLIS_FACTOR) if row % 2 == 0
+                           else (row + 1, -CORIOLIS_FACTOR))
         return _scaled(derived_entry(table, partner, col, layout), factor)
     if transform is not None:
         raise ValueError(f"unknown transform {transform!r}")
@@ -202,7 +218,7 @@ def _value(text: str) -> Value:
     return Value(l_power or 0, coefficients)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _parse_entry(reading: str, matrix: str) -> tuple[tuple[Member, ...], Value | None]:
     sides = [s.strip() for s in reading.split(" = ")]
     if sides[-1].lstrip("-").startswith("M"):
@@ -225,6 +241,18 @@ def _as_vector(value: Value, table: ElementTable) -> tuple[int, tuple[int, ...]]
     return value.l_power, tuple(value.coefficients.get(m, 0) for m in table.monomials)
 
 
+@cache
+def _value_targets(reading: str, matrix: str,
+                   scale: Fraction) -> tuple[tuple[Member, tuple[int, tuple[Fraction, ...]] | None], ...]:
+    """Each member of a line with a value, and that value times ``scale`` over its table."""
+    members, value = _parse_entry(reading, matrix)
+    targets = []
+    for member in members:
+        vector = _as_vector(value, _table_for(member, matrix))
+        targets.append((member, vector and (vector[0], tuple(scale * c for c in vector[1]))))
+    return tuple(targets)
+
+
 def _table_for(member: Member, listing_matrix: str) -> ElementTable:
     tables = load_tables()
     return tables[member.matrix if member.matrix in tables else listing_matrix]
@@ -238,8 +266,12 @@ class LineCheck:
     failed: list[str] = field(default_factory=list)
 
 
-def check_entry(reading: str, matrix: str, layout: Layout, transform: str | None) -> LineCheck:
-    """Hold one entry line against the derived tables under a layout and transform."""
+def check_entry(reading: str, matrix: str, layout: Layout, transform: str | None,
+                scale: Fraction = Fraction(1)) -> LineCheck:
+    """Hold one entry line against the derived tables under a layout and transform.
+
+    ``scale`` is the ratio of the prefactor the value is read with to the derived one.
+    """
     try:
         members, value = parse_entry(reading, matrix)
     except ReadingError as error:
@@ -250,7 +282,7 @@ def check_entry(reading: str, matrix: str, layout: Layout, transform: str | None
         return _scaled(derived_entry(table, member.row, member.col, layout, transform), member.sign)
 
     if value is not None:
-        targets = [(m, _as_vector(value, _table_for(m, matrix))) for m in members]
+        targets = list(_value_targets(reading, matrix, scale))
     else:
         head = members[-1]
         head_value = signed(head)
@@ -333,10 +365,23 @@ def _check_row(reading: str, line: dict) -> bool:
     return reading.split() == derived
 
 
+def _derived_prefactor(table: ElementTable) -> str:
+    return f"{table.constant}*l**({table.l_power})/{table.denominator}"
+
+
 def _check_prefactor(reading: str, line: dict) -> bool:
-    table = load_tables()[line["matrix"]]
-    derived = f"{table.constant}*l**({table.l_power})/{table.denominator}"
-    return same_function(reading.partition("=")[2], derived)
+    return same_function(reading.partition("=")[2], _derived_prefactor(load_tables()[line["matrix"]]))
+
+
+def prefactor_ratio(reading: str, matrix: str) -> Fraction | None:
+    """Read prefactor over the derived one, if constant at the sample points (else None)."""
+    derived = _derived_prefactor(load_tables()[matrix])
+    try:
+        ratios = {evaluate(reading.partition("=")[2], point) / evaluate(derived, point)
+                  for point in _samples(_PHYSICAL)}
+    except (ReadingError, ZeroDivisionError):
+        return None
+    return ratios.pop() if len(ratios) == 1 else None
 
 
 def _check_quarter_turn(reading: str) -> bool:
@@ -454,10 +499,16 @@ def _sum_rule_force(member: Member, printed: ExactEntry, transform: str | None) 
 ARGUMENTS = {"translational-mass-sum": _sum_rule_mass, "unbalance-force-sum": _sum_rule_force}
 
 
-def _misprint_argument(line: dict, reading: str, transform: str | None) -> dict:
+def _misprint_argument(line: dict, reading: str, transform: str | None) -> dict | None:
+    """The sum-rule argument for the line's misprinted member (None: the reading lacks it)."""
     spec = line["misprint"]
-    members, value = parse_entry(reading, line["matrix"])
-    member = next(m for m in members if m.text().lstrip("-") == spec["member"])
+    try:
+        members, value = parse_entry(reading, line["matrix"])
+    except ReadingError:
+        return None
+    member = next((m for m in members if m.text().lstrip("-") == spec["member"]), None)
+    if member is None or value is None:
+        return None
     table = _table_for(member, line["matrix"])
     printed = _as_vector(value, table)
     printed = (printed[0], tuple(member.sign * c for c in printed[1]))
@@ -493,17 +544,44 @@ def _apply(reading: str, corrections: list[dict]) -> str:
     return reading
 
 
+def layout_reading(line: dict) -> str:
+    """The reading with its index glyphs read as digits and no other correction."""
+    return _apply(line["reading"], [c for c in line.get("corrections", []) if c["kind"] == "index glyph"])
+
+
+def _misprint_holds(line: dict, reading: str, transform: str | None) -> tuple[dict | None, bool]:
+    """The misprint argument on a reading, and whether the misprint verdict holds.
+
+    The rest of the line must match once the misprint is set aside: the other
+    members against the value (a misprinted member), or against the misprinted
+    member as head (a misprinted value shared by every member).
+    """
+    argument = _misprint_argument(line, reading, transform)
+    if argument is None:
+        return None, False
+    others = _without_member(reading, line["misprint"]["member"], line["misprint"].get("scope", "member"))
+    rest_ok = others is None or check_line(line, others, ADOPTED, transform)
+    return argument, argument["derived_satisfies"] and not argument["printed_satisfies"] and rest_ok
+
+
 def audit_line(line: dict, transforms: dict[str, str]) -> dict:
-    transform = transforms.get(line.get("matrix", ""))
+    """Classify one transcribed line (see the module docstring) with its reasons."""
+    transform = transforms.get(line["matrix"]) if line["kind"] == "entry" else None
     reading = line["reading"]
     corrections = line.get("corrections", [])
+    illegible = "illegible" in line
     result = {"id": line["id"], "printed": line["printed"], "matrix": line.get("matrix", line["kind"]),
-              "kind": line["kind"], "reading": reading, "corrections": []}
-    if "note" in line:
-        result["note"] = line["note"]
+              "kind": line["kind"], "group": GROUPS[line["kind"]], "reading": reading,
+              "corrections": []}
+    for key in ("note", "illegible"):
+        if key in line:
+            result[key] = line[key]
 
-    def ok(text: str, with_transform: bool) -> bool:
+    def ok(text: str, with_transform: bool = transform is not None) -> bool:
         return check_line(line, text, ADOPTED, transform if with_transform else None)
+
+    def without(i: int) -> str:
+        return _apply(reading, corrections[:i] + corrections[i + 1:])
 
     corrected = _apply(reading, corrections)
     result["corrected_reading"] = corrected
@@ -511,37 +589,29 @@ def audit_line(line: dict, transforms: dict[str, str]) -> dict:
     if transform is not None:
         systematic = [{"kind": "systematic", "transform": transform,
                        "note": "the listing is 2 [N][MT]: see the listing note"}]
-    status = None
-    if ok(reading, False):
-        status = "exact"
-    elif transform is not None and ok(reading, True):
-        status = "systematic"
-    elif corrections and ok(corrected, transform is not None):
-        necessary = [not ok(_apply(reading, corrections[:i] + corrections[i + 1:]), transform is not None)
-                     for i in range(len(corrections))]
-        result["corrections"] = [dict(c, necessary=n) for c, n in zip(corrections, necessary)]
-        status = "ocr-corrected" if all(necessary) else "mismatch"
-        if not all(necessary):
-            result["problem"] = "a listed correction is not necessary"
-    if status in ("exact", "systematic", "ocr-corrected"):
-        result["status"] = status
-        if status != "exact":
-            result["corrections"] = systematic + result["corrections"] if transform else result["corrections"]
+    if not illegible and ok(reading, False):
+        result["status"] = "exact"
         return result
-    if "misprint" in line:
-        argument = _misprint_argument(line, corrected, transform)
-        # The rest of the line must match once the misprint is set aside: the other
-        # members against the value (a misprinted member), or against the misprinted
-        # member as head (a misprinted value shared by every member).
-        others = _without_member(corrected, line["misprint"]["member"],
-                                 line["misprint"].get("scope", "member"))
-        rest_ok = others is None or ok(others, transform is not None)
-        ocr = [dict(c, necessary=True) for c in corrections]
-        result["corrections"] = systematic + ocr + [argument]
-        if argument["derived_satisfies"] and not argument["printed_satisfies"] and rest_ok:
+    if not illegible and transform is not None and ok(reading, True):
+        result.update(status="systematic", corrections=systematic)
+        return result
+    if (corrections or illegible) and ok(corrected):
+        necessary = [not ok(without(i)) for i in range(len(corrections))]
+        result["corrections"] = systematic + [dict(c, necessary=n) for c, n in zip(corrections, necessary)]
+        if all(necessary):
+            result["status"] = "illegible" if illegible else "ocr-corrected"
+            return result
+        result["problem"] = "a listed correction is not necessary"
+    elif "misprint" in line:
+        argument, holds = _misprint_holds(line, corrected, transform)
+        necessary = [not _misprint_holds(line, without(i), transform)[1] for i in range(len(corrections))]
+        result["corrections"] = (systematic + [dict(c, necessary=n) for c, n in zip(corrections, necessary)]
+                                 + ([argument] if argument else []))
+        if holds and all(necessary):
             result["status"] = "misprint"
             return result
-        result["problem"] = "the misprint argument does not hold"
+        result["problem"] = ("a listed correction is not necessary" if holds
+                             else "the misprint argument does not hold")
     result["status"] = "mismatch"
     if "problem" not in result:
         check = check_entry(corrected, line["matrix"], ADOPTED, transform) if line["kind"] == "entry" else None
@@ -568,39 +638,95 @@ def _without_member(reading: str, member: str, scope: str) -> str | None:
     return " = ".join(kept)
 
 
+def _matched(lines: list[dict], layout: Layout, transform: str | None,
+             scale: Fraction = Fraction(1)) -> tuple[int, int]:
+    """Members matched and members in all, of entry lines as read (``layout_reading``)."""
+    checks = [check_entry(layout_reading(line), line["matrix"], layout, transform, scale) for line in lines]
+    return sum(c.matched for c in checks), sum(c.total for c in checks)
+
+
 def score_layouts(lines: list[dict], transforms: dict[str, str]) -> list[dict]:
-    """Printed members matched as read (no corrections) under every candidate layout."""
+    """Printed members matched as read (index glyphs only) under every candidate layout."""
     entries = [line for line in lines if line["kind"] == "entry"]
     scores = []
     for layout in candidate_layouts():
-        matched = total = plain_mt = transformed_mt = 0
+        matched = total = transformed_matched = 0
         for line in entries:
-            transform = transforms.get(line["matrix"])
-            check = check_entry(line["reading"], line["matrix"], layout, transform)
+            check = check_entry(layout_reading(line), line["matrix"], layout, transforms.get(line["matrix"]))
             matched += check.matched
             total += check.total
-            if transform is not None:
-                transformed_mt += check.matched
-                plain_mt += check_entry(line["reading"], line["matrix"], layout, None).matched
+            transformed_matched += check.matched if line["matrix"] in transforms else 0
         scores.append({"layout": layout.name, "adopted": layout.is_identity, "matched": matched,
-                       "members": total, "MT_matched": transformed_mt,
-                       "MT_plain_matched": plain_mt})
+                       "members": total, "MT_matched": transformed_matched})
     return scores
 
 
+def prefactor_readings(lines: list[dict], transforms: dict[str, str]) -> list[dict]:
+    """A listing's scores under each reading of its illegible prefactor line.
+
+    For every prefactor line with an ``alternative`` whose matrix has a listing
+    transform: per reading, the ratio of the read prefactor to the derived one,
+    the best plain reading of the listing over all layouts, and the listing read
+    as N M and as 2 N M under the adopted layout.
+    """
+    out = []
+    for line in lines:
+        if line["kind"] != "prefactor" or "alternative" not in line or line["matrix"] not in transforms:
+            continue
+        matrix = line["matrix"]
+        listing = [e for e in lines if e["kind"] == "entry" and e["matrix"] == matrix]
+        readings = [{"reading": line["reading"], "note": line["illegible"], "adopted": True},
+                    {**line["alternative"], "adopted": False}]
+        for reading in readings:
+            ratio = prefactor_ratio(reading["reading"], matrix)
+            if ratio is None:
+                raise ValueError(f"{line['id']}: {reading['reading']!r} is no multiple of the "
+                                 "derived prefactor")
+            plain = {layout.name: _matched(listing, layout, None, ratio)[0]
+                     for layout in candidate_layouts()}
+            best = max(plain.values())
+            reading.update(
+                ratio=str(ratio),
+                members=_matched(listing, ADOPTED, None, ratio)[1],
+                plain_best=best,
+                plain_best_layout=min(name for name, score in plain.items() if score == best),
+                plain_tied=sum(score == best for score in plain.values()),
+                N_M=_matched(listing, ADOPTED, transforms[matrix], CORIOLIS_FACTOR * ratio)[0],
+                two_N_M=_matched(listing, ADOPTED, transforms[matrix], ratio)[0],
+            )
+        out.append({"line": line["id"], "matrix": matrix, "readings": readings})
+    return out
+
+
+def _shown_members(line: dict) -> list[Member]:
+    try:
+        members, _ = parse_entry(_apply(line["reading"], line.get("corrections", [])), line["matrix"])
+    except ReadingError:
+        return []
+    return members
+
+
+def _misprinted_members(line: dict) -> set[tuple[str, int, int]]:
+    """Members a misprint line shows only with a misprinted value."""
+    spec = line.get("misprint")
+    if spec is None:
+        return set()
+    return {(m.matrix, m.row, m.col) for m in _shown_members(line)
+            if spec.get("scope", "member") == "value" or m.text().lstrip("-") == spec["member"]}
+
+
 def unprinted(lines: list[dict], transforms: dict[str, str]) -> dict[str, dict]:
-    """Per matrix: the derived nonzero entries (stored triangle) no printed member shows."""
+    """Per matrix: the derived nonzero entries (stored triangle) no printed member shows,
+    and those shown only with a misprinted value."""
     tables = load_tables()
-    shown: dict[str, set[tuple[int, int]]] = {}
+    shown: set[tuple[str, int, int]] = set()
+    misprinted: set[tuple[str, int, int]] = set()
     for line in lines:
         if line["kind"] != "entry":
             continue
-        try:
-            members, _ = parse_entry(_apply(line["reading"], line.get("corrections", [])), line["matrix"])
-        except ReadingError:
-            continue
-        for m in members:
-            shown.setdefault(m.matrix, set()).add((m.row, m.col))
+        bad = _misprinted_members(line)
+        misprinted |= bad
+        shown |= {(m.matrix, m.row, m.col) for m in _shown_members(line)} - bad
     out = {}
     for name, table in tables.items():
         transform = transforms.get(name)
@@ -608,23 +734,40 @@ def unprinted(lines: list[dict], transforms: dict[str, str]) -> dict[str, dict]:
                      [(r, c) for c in range(1, N_DOF + 1) for r in range(c, N_DOF + 1)])
         nonzero = [(r, c) for r, c in positions
                    if derived_entry(table, r, c, ADOPTED, transform) is not None]
-        missing = [f"({r},{c})" if not table.is_vector else f"{{{name}{r}}}"
-                   for r, c in nonzero if (r, c) not in shown.get(name, set())]
-        out[name] = {"listing": f"2 [N][{name}]" if transform else name,
-                     "nonzero": len(nonzero), "not_shown": missing}
+        text = {(r, c): f"{{{name}{r}}}" if table.is_vector else f"({r},{c})" for r, c in nonzero}
+        out[name] = {"listing": f"2 [N][{name}]" if transform else name, "nonzero": len(nonzero),
+                     "not_shown": [text[rc] for rc in nonzero if (name, *rc) not in shown | misprinted],
+                     "misprinted": [text[rc] for rc in nonzero if (name, *rc) in misprinted - shown]}
     return out
 
 
+def _count(entries: list[dict]) -> dict[str, int]:
+    return {status.replace("-", "_"): sum(e["status"] == status for e in entries) for status in STATUSES}
+
+
+def _corrections_listed(entries: list[dict]) -> dict:
+    """Textual corrections by the status of their line, and the index glyphs among them."""
+    listed = [(e["status"], c) for e in entries for c in e["corrections"] if "from" in c]
+    return {"total": len(listed),
+            "by_status": {s.replace("-", "_"): sum(status == s for status, _ in listed) for s in STATUSES},
+            "index_glyph": sum(c["kind"] == "index glyph" for _, c in listed),
+            "all_necessary": all(c["necessary"] for _, c in listed)}
+
+
 def run_audit(with_layouts: bool = True) -> dict:
+    """The whole audit: every line, summaries, unprinted entries and (optionally) layouts."""
     data = load_transcription()
     transforms = {listing["matrix"]: listing["transform"] for listing in data.get("listing", [])}
     audited = [line for line in data["line"] if line["kind"] != "context"]
     entries = [audit_line(line, transforms) for line in audited]
-    summary = {status.replace("-", "_"): sum(e["status"] == status for e in entries)
-               for status in STATUSES}
     report = {
         "entries": entries,
-        "summary": summary,
+        "summary": _count(entries),
+        "summary_by_group": {group: _count([e for e in entries if e["group"] == group])
+                             for group in dict.fromkeys(GROUPS.values())},
+        "corrections": _corrections_listed(entries),
+        "misprints": [dict(c, line=e["id"], listing=e["matrix"]) for e in entries
+                      for c in e["corrections"] if c["kind"] == "misprint"],
         "listings": data.get("listing", []),
         "not_audited": [{"id": line["id"], "printed": line["printed"], "note": line["note"]}
                         for line in data["line"] if line["kind"] == "context"],
@@ -639,6 +782,6 @@ def run_audit(with_layouts: bool = True) -> dict:
             "adopted": adopted,
             "best": ranked[:8],
             "tied_with_adopted": sum(s["matched"] == adopted["matched"] for s in scores),
-            "best_plain_MT": max(s["MT_plain_matched"] for s in scores),
+            "prefactor_readings": prefactor_readings(audited, transforms),
         }
     return report

@@ -22,11 +22,9 @@ from types import SimpleNamespace
 import numpy as np
 
 from . import __version__
-from .audit import run_audit
 from .backend import BackendUnavailable
 from .element import Cone, Material, element_matrices
 from .plots import PlotUnavailable
-from .report import audit_markdown, run_report
 
 
 class UsageError(Exception):
@@ -41,6 +39,9 @@ def _write(path: Path, text: str) -> None:
 
 
 def _audit(args: argparse.Namespace) -> int:
+    from .audit import run_audit  # the audit (and its transcriptions) only where it runs
+    from .report import audit_markdown
+
     report = run_audit(with_layouts=not args.no_layouts)
     if args.markdown:
         _write(args.markdown, audit_markdown(report))
@@ -59,11 +60,19 @@ def _audit(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    audit = run_audit()
-    _write(args.out, run_report(audit))
-    _write(args.out.with_name("audit.md"), audit_markdown(audit))
-    print(f"wrote {args.out} and {args.out.with_name('audit.md')}")
-    return 1 if audit["summary"]["mismatch"] else 0
+    import importlib.util
+
+    missing = [name for name in ("matplotlib", "skfem", "markdown") if importlib.util.find_spec(name) is None]
+    if missing:  # the "paper" extra
+        raise UsageError(f"needs the optional packages of conegen[paper] (pip install 'conegen[paper]'); "
+                         f"missing: {', '.join(missing)}")
+    from .paper import report
+    from .report import audit_markdown
+
+    results = report.write(args.out, cache=args.cache, recompute=args.recompute)
+    _write(args.out / "audit.md", audit_markdown(results["audit"]))
+    print(f"wrote {args.out}: report.md, report.html, results.json, audit.md and the figures")
+    return 1 if results["audit"]["summary"]["mismatch"] else 0
 
 
 def _element(args: argparse.Namespace) -> int:
@@ -546,8 +555,12 @@ def parser() -> argparse.ArgumentParser:
     audit.add_argument("--json-out", type=Path, help="also write the audit JSON to a file")
     audit.add_argument("--no-layouts", action="store_true", help="skip the DOF layout scoring")
     audit.set_defaults(run=_audit)
-    report = sub.add_parser("report", help="write the run report (Markdown)")
-    report.add_argument("--out", type=Path, default=Path("build/report/report.md"))
+    report = sub.add_parser("report", help="run the paper's examples and the audit, write the report folder")
+    report.add_argument("--out", type=Path, default=Path("build/report"),
+                        help="the folder: report.md, report.html, results.json, audit.md, figures")
+    report.add_argument("--cache", type=Path, default=Path("build/cache"),
+                        help="cache of the elasticity solves (keyed by their inputs and solver version)")
+    report.add_argument("--recompute", action="store_true", help="recompute the cached elasticity solves")
     report.set_defaults(run=_report)
     _rotor_commands(sub)
     return top

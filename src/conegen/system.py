@@ -158,19 +158,28 @@ class RotorSystem:
             return matrix.tocsr()[self.free][:, self.free]
         return matrix[self.free]
 
+    @cached_property
+    def _free_parts(self) -> dict[str, sps.csr_matrix]:
+        """The speed-independent matrices on the free DOFs, reduced once (what every
+        ``fixed_frame`` call of a sweep combines)."""
+        parts = {"M": self.M, "G": self.G, "K": self.KE + self.KA, "Dv": self.Dv, "KCv": self.KCv,
+                 "Dh": self.Dh, "KCh": self.KCh}
+        return {name: self.reduce(matrix) for name, matrix in parts.items()}
+
     def fixed_frame(self, speed: float, whirl: float | None = None) -> tuple[sps.csr_matrix, ...]:
         """(M, C, K) on the free DOFs at spin speed Omega (rad/s); hysteretic internal
         damping needs the whirl speed omega (rad/s, signed: > 0 forward)."""
-        Kb, Cb = self.bearing_matrices(speed)
-        C = Cb + self.Dv - speed * self.G
-        K = self.KE + self.KA + Kb - speed * self.KCv
+        Kb, Cb = (self.reduce(a) for a in self.bearing_matrices(speed))
+        parts = self._free_parts
+        C = Cb + parts["Dv"] - speed * parts["G"]
+        K = parts["K"] + Kb - speed * parts["KCv"]
         if self.hysteretic:
             if whirl is None or whirl == speed:
                 raise ValueError("whirl: hysteretic damping needs a whirl speed different from the spin")
             factor = 1.0 / abs(whirl - speed)
-            C = C + factor * self.Dh
-            K = K - speed * factor * self.KCh
-        return self.reduce(self.M), self.reduce(C), self.reduce(K)
+            C = C + factor * parts["Dh"]
+            K = K - speed * factor * parts["KCh"]
+        return parts["M"].copy(), C, K
 
     def rotating_frame(self, speed: float, whirl: float | None = None) -> tuple[sps.csr_matrix, ...]:
         """(M, C, K) in the rotating frame (supports must be isotropic: kvv = kww, cvv = cww,

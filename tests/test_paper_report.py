@@ -1,0 +1,150 @@
+"""The main job's report (conegen.paper.report, ``conegen report``, ``make``): the files, the
+results.json schema of the report's issue, the self-contained HTML, and that the numbers the
+report shows are those of results.json. The elasticity part runs on a coarse mesh here (its
+own convergence is tested in tests/test_paper_elasticity.py); everything else as ``make``."""
+
+from __future__ import annotations
+
+import base64
+import html.parser
+import io
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+from conegen import cli
+from conegen.paper import elasticity, report, stepped
+
+COARSE = {"mesh": elasticity.MeshSpec(axial=2, circumferential=2, radial=1, levels=3), "harmonic": (16, 4)}
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    stream = io.StringIO()
+    results = report.write(out, cache=out / "cache", progress=report.Progress(report.STAGES, stream),
+                           elasticity_options=COARSE)
+    return out, results, stream.getvalue()
+
+
+def _images(markdown: str) -> list[str]:
+    return re.findall(r"!\[[^\]]*\]\(([^)]+)\)", markdown)
+
+
+def test_files_figures_and_progress(written):
+    out, _, progress = written
+    for name in ("report.md", "report.html", "results.json"):
+        assert (out / name).stat().st_size > 0, name
+    images = _images((out / "report.md").read_text())
+    expected = set(report.FIGURES.values()) | {f"fig{n}_{t}.png" for n, t in
+                                              (("5", "K11"), ("6", "K12"), ("7", "K22"), ("9", "f1"), ("10", "f2"))}
+    assert set(images) == expected
+    for name in images:
+        assert (out / name).read_bytes()[:8] == PNG, name
+    lines = progress.strip().splitlines()
+    stages = [line for line in lines if line.startswith("[report ")]
+    assert [s.split()[1] for s in stages] == [f"{i}/{report.STAGES}" for i in range(1, report.STAGES + 1)]
+    assert any("deg" in line for line in lines)  # the elasticity solves report per cone
+    assert not list(out.glob(".*.tmp"))
+
+
+def _finite_numbers(value) -> bool:
+    if isinstance(value, dict):
+        return all(_finite_numbers(v) for v in value.values())
+    if isinstance(value, list):
+        return all(_finite_numbers(v) for v in value)
+    if isinstance(value, float):
+        return math.isfinite(value)
+    return True
+
+
+def test_results_json_schema(written):
+    out, _, _ = written
+    data = json.loads((out / "results.json").read_text())
+    chimney = data["chimney"]
+    assert set(chimney["geometry"]) == {"L", "ri0", "ro0", "riL", "roL", "E", "G", "rho", "shear_factor", "bc"}
+    assert chimney["geometry"]["bc"] == "cf"
+    assert len(chimney["reference_hz"]) == 10 and chimney["elements"][:3] == [5, 10, 20]
+    assert np.shape(chimney["frequency_hz"]) == (len(chimney["elements"]), 10)
+    steps = data["stepped_cylinders"]
+    angles = steps["angles_deg"]
+    assert steps["subelements"] == list(range(1, 9)) and angles == [0.0, 15.0, 30.0, 45.0, 60.0]
+    for term in ("K11", "K12", "K22", "f1", "f2"):
+        assert np.shape(steps[f"{term}_ratio"]) == (len(angles), 8), term
+    assert [r["length_m"] for r in steps["lengths"]] == list(report.STEPPED_LENGTHS)
+    elastic = data["elasticity"]
+    assert elastic["mean_radius_m"] == 0.02 and elastic["thickness_m"] == 0.01
+    assert {"length_m", "E", "nu", "angles_deg"} <= set(elastic)
+    n = len(elastic["angles_deg"])
+    for term in ("K11", "K12", "K22"):
+        assert np.shape(elastic[f"{term}_ratio"]) == (n,)
+    for key in ("K_elasticity", "K_element"):
+        K = np.array(elastic[key])
+        assert K.shape == (n, 2, 2) and np.allclose(K, K.transpose(0, 2, 1), rtol=1e-12), key
+    ratio = np.array(elastic["K_element"])[:, 0, 0] / np.array(elastic["K_elasticity"])[:, 0, 0]
+    np.testing.assert_allclose(ratio, elastic["K11_ratio"], rtol=1e-12)
+    assert _finite_numbers(data)
+
+
+def test_report_numbers_come_from_results(written):
+    """Spot checks that the report's tables show results.json's numbers (formatted)."""
+    out, results, _ = written
+    text = (out / "report.md").read_text()
+    data = json.loads((out / "results.json").read_text())
+    for f in data["chimney"]["reference_hz"]:
+        assert f"| {f:.6g} |" in text
+    default = results["stepped_default"]
+    for term in ("K11", "K12", "K22"):
+        assert f"{default.ratio(term)[-1, -1]:.3f} (60 deg)" in text
+    for value in data["elasticity"]["K22_ratio"]:
+        assert f"{value:.4f}" in text
+    zero = data["stepped_cylinders"]["angles_deg"].index(0.0)
+    assert np.allclose(data["stepped_cylinders"]["K22_ratio"][zero], 1.0, rtol=0, atol=1e-10)
+
+
+class _Sources(html.parser.HTMLParser):
+    def __init__(self) -> None:
+        super().__init__()
+        self.sources, self.links = [], []
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag == "img":
+            self.sources.append(attrs.get("src", ""))
+        for key in ("href", "src"):
+            if key in attrs and tag != "img":
+                self.links.append(attrs[key])
+
+
+def test_html_is_self_contained(written):
+    """Every figure of report.md is embedded in report.html as a data URI of the same PNG bytes,
+    and the page loads nothing else."""
+    out, _, _ = written
+    parser = _Sources()
+    parser.feed((out / "report.html").read_text())
+    names = _images((out / "report.md").read_text())
+    assert len(parser.sources) == len(names) and not parser.links
+    for source, name in zip(parser.sources, names):
+        prefix = "data:image/png;base64,"
+        assert source.startswith(prefix)
+        assert base64.b64decode(source[len(prefix):]) == (out / name).read_bytes()
+
+
+def test_stepped_figures_follow_the_default_length(written):
+    _, results, _ = written
+    assert results["stepped_default"].length_m == stepped.DEFAULT_LENGTH
+
+
+def test_cli_names_missing_optional_packages(monkeypatch, capsys, tmp_path):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "skfem" else real(name, *a))
+    assert cli.main(["report", "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err
+    assert "conegen[paper]" in err and "skfem" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "r").exists()
