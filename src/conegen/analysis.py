@@ -348,7 +348,7 @@ class _Pencil:
     P(s) z1 = -b2 - (C + s M) b1, z2 = b1 + s z1 -- n unknowns instead of 2n."""
 
     def __init__(self, M, C, K):
-        self.M, self.C, self.K = (sps.csr_matrix(a) for a in (M, C, K))
+        self.M, self.C, self.K = (a if isinstance(a, sps.csr_matrix) else sps.csr_matrix(a) for a in (M, C, K))
         self.n = n = self.M.shape[0]
         parts = [a.tocoo() for a in (self.M, self.C, self.K)]
         self.lower = max(int(np.max(c.row - c.col, initial=0)) for c in parts)
@@ -397,6 +397,42 @@ class _Pencil:
         lu, _, info = lapack.dgbtrf(ab, self.lower, self.upper, overwrite_ab=1)
         diagonal = np.abs(lu[self.lower + self.upper])
         return 0.0 if info != 0 or diagonal.max() == 0 else float(diagonal.min() / diagonal.max())
+
+
+def _dense_eigvals(M, C, K) -> np.ndarray:
+    """All roots of the (small, dense) first-order pencil, without vectors (``_dense_eig``)."""
+    n = M.shape[0]
+    try:
+        factor = sla.cho_factor(M)
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -sla.cho_solve(factor, K)
+        A[n:, n:] = -sla.cho_solve(factor, C)
+        return sla.eigvals(A, overwrite_a=True, check_finite=False)
+    except np.linalg.LinAlgError:  # M not positive definite: the generalised form
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
+        B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
+        return sla.eigvals(A, B)
+
+
+def _null_vectors(M, C, K, lam: np.ndarray) -> np.ndarray:
+    """A vector of the null space of lambda^2 M + lambda C + K for each root (small, dense):
+    one inverse-iteration step at the root from a fixed start, different per root (so that
+    the roots of a double root get independent vectors), all roots in one batched solve;
+    unit norm."""
+    n = M.shape[0]
+    s = lam[:, None, None]
+    Q = s * s * M + s * C + K
+    starts = np.cos(np.outer(np.arange(1, lam.size + 1), np.arange(n)) + 0.5)[:, :, None]
+    try:
+        with np.errstate(all="ignore"):
+            Z = np.linalg.solve(Q, starts)[:, :, 0].T
+    except np.linalg.LinAlgError:  # a root singular to working precision: its null space
+        Z = np.stack([sla.null_space(q, rcond=1e-12)[:, 0] for q in Q], axis=1)
+    bad = ~np.all(np.isfinite(Z), axis=0)
+    for j in np.flatnonzero(bad):
+        Z[:, j] = sla.null_space(Q[j], rcond=1e-12)[:, 0]
+    return Z / np.linalg.norm(Z, axis=0)
 
 
 def _refine(M, C, K, lam: np.ndarray, X: np.ndarray, pencil: _Pencil | None = None
@@ -465,14 +501,18 @@ def _sparse_eig(M, C, K, count: int, sigma: complex = 0.0) -> tuple[np.ndarray, 
         return sigma + 1.0 / mu, Z[:n]
 
 
-def _underdamped(lam: np.ndarray, X: np.ndarray, M, K) -> tuple[np.ndarray, np.ndarray]:
-    """Roots with Im lambda > 0 (not real, not a rigid-body zero, damping ratio below
-    MAX_DAMPING_RATIO), ascending |Im lambda|."""
+def _is_underdamped(lam: np.ndarray, M, K) -> np.ndarray:
+    """Im lambda > 0 (not real, not a rigid-body zero) and damping ratio below MAX_DAMPING_RATIO."""
     diag_m, diag_k = np.abs(M.diagonal()).max(), np.abs(K.diagonal()).max()
     scale = math.sqrt(diag_k / diag_m) if diag_m > 0 else 1.0
     with np.errstate(all="ignore"):
-        keep = (np.isfinite(lam) & (lam.imag > 1e-9 * np.abs(lam)) & (np.abs(lam) > 1e-9 * scale)
+        return (np.isfinite(lam) & (lam.imag > 1e-9 * np.abs(lam)) & (np.abs(lam) > 1e-9 * scale)
                 & (-lam.real < MAX_DAMPING_RATIO * np.abs(lam)))
+
+
+def _underdamped(lam: np.ndarray, X: np.ndarray, M, K) -> tuple[np.ndarray, np.ndarray]:
+    """The underdamped roots (``_is_underdamped``) and their vectors, ascending |Im lambda|."""
+    keep = _is_underdamped(lam, M, K)
     lam, X = lam[keep], X[:, keep]
     order = np.argsort(lam.imag, kind="stable")
     return lam[order], X[:, order]
@@ -661,38 +701,74 @@ class _Sweep:
             return modes(self.system, speed, self.count).modes, None
         M, C, K = self.system.fixed_frame(speed)
         pencil = _Pencil(M, C, K)
-        found = self._continue(pencil, carried) if carried is not None else None
-        if found is None:
-            self.solved += 1
-            lam, X = _solve(self.system, M, C, K, self.keep, self.solver, self.N)
-            order = np.argsort(np.abs(lam), kind="stable")
-            found = _Carried(lam[order], X[:, order])
+        continued = self._continue(pencil, carried) if carried is not None else None
+        if continued is None:
+            found = self._solved(M, C, K)
         else:
             self.continued += 1
+            found = continued[0]
         lam, X = found.roots[:self.count], found.vectors[:, :self.count]
         order = np.argsort(lam.imag, kind="stable")
         lam, X = lam[order], X[:, order]
         X = _split_pairs(lam, X, M, C, K, self.N)
         return tuple(_make_mode(self.system, l, X[:, j]) for j, l in enumerate(lam)), found
 
+    def _solved(self, M, C, K) -> _Carried:
+        """The full solve (``modes``'s) of the ``keep`` lowest roots, ascending |lambda|."""
+        self.solved += 1
+        lam, X = _solve(self.system, M, C, K, self.keep, self.solver, self.N)
+        order = np.argsort(np.abs(lam), kind="stable")
+        return _Carried(lam[order], X[:, order])
+
+    def track(self, speed: float, carried: _Carried | None, previous: np.ndarray
+              ) -> tuple[list[Mode], np.ndarray, _Carried | None]:
+        """The modes at ``speed`` assigned one to one to the tracked shapes ``previous`` (full
+        shapes, one column per track) among the lowest ``count``: the assignment of largest total
+        MAC (``scipy.optimize.linear_sum_assignment``) on the Ritz vectors, then only the
+        assigned roots refined. Returns the modes in the order of the tracks, the MAC of each
+        with its previous shape, and what to carry on."""
+        if self.system.hysteretic:
+            candidates = modes(self.system, speed, self.count).modes
+            table = _mac_matrix(previous, np.array([m.shape for m in candidates]).T)
+            rows, cols = linear_sum_assignment(-table)
+            assigned = cols[np.argsort(rows)]
+            return [candidates[c] for c in assigned], table[np.arange(len(assigned)), assigned], None
+        free = previous[self.system.free]
+
+        def assign(X: np.ndarray) -> np.ndarray:
+            rows, cols = linear_sum_assignment(-_mac_matrix(free, X))
+            return cols[np.argsort(rows)]
+
+        M, C, K = self.system.fixed_frame(speed)
+        continued = self._continue(_Pencil(M, C, K), carried, assign) if carried is not None else None
+        if continued is None:
+            found = self._solved(M, C, K)
+            assigned = assign(found.vectors[:, :self.count])
+            lam, X = found.roots[assigned], found.vectors[:, assigned]
+        else:
+            self.continued += 1
+            found, lam, X = continued
+        order = np.argsort(lam.imag, kind="stable")  # repeated roots: their circular parts
+        X = X.copy()
+        X[:, order] = _split_pairs(lam[order], X[:, order], M, C, K, self.N)
+        tracked = [_make_mode(self.system, l, X[:, j]) for j, l in enumerate(lam)]
+        macs = np.array([mac(m.shape, previous[:, j]) for j, m in enumerate(tracked)])
+        return tracked, macs, found
+
     def tracked(self, speed: float, carried: _Carried | None, reference: np.ndarray) -> Mode:
         """The mode at ``speed`` among the lowest ``count`` whose shape is closest (MAC) to
         ``reference`` (a full shape); continued from ``carried``, only that root refined."""
         free = reference[self.system.free][:, None]
 
-        def pick(X: np.ndarray) -> int:
-            return int(np.argmax(_mac_matrix(free, X)[0]))
+        def pick(X: np.ndarray) -> np.ndarray:
+            return np.array([np.argmax(_mac_matrix(free, X)[0])])
 
         if carried is not None and not self.system.hysteretic:
             M, C, K = self.system.fixed_frame(speed)
-            pencil = _Pencil(M, C, K)
-            found = self._continue(pencil, carried, only=pick)
-            if found is not None:
-                lam, X = found.roots[:self.count], found.vectors[:, :self.count]
-                j = pick(X)
-                if _residual(pencil.M, pencil.C, pencil.K, lam[j], X[:, j]) <= CONTINUATION_TOL:
-                    self.continued += 1
-                    return _make_mode(self.system, lam[j], X[:, j])
+            continued = self._continue(_Pencil(M, C, K), carried, pick)
+            if continued is not None:
+                self.continued += 1
+                return _make_mode(self.system, continued[1][0], continued[2][:, 0])
         candidates, _ = self.modes(speed, None)
         return max(candidates, key=lambda m: mac(m.shape, reference))
 
@@ -716,27 +792,32 @@ class _Sweep:
         return complex(lam[0])
 
     def _continue(self, pencil: _Pencil, carried: _Carried,
-                  only: Callable[[np.ndarray], int] | None = None) -> _Carried | None:
+                  choose: Callable[[np.ndarray], np.ndarray] | None = None
+                  ) -> tuple[_Carried, np.ndarray, np.ndarray] | None:
+        """Rayleigh-Ritz on the carried span and the checks (class docstring); the roots refined
+        are those ``choose`` picks among the lowest ``count`` Ritz vectors (default: all).
+        Returns what to carry on and the refined roots and vectors, in the order chosen."""
         basis = np.hstack([carried.vectors.real, carried.vectors.imag])
         Q, R, _ = sla.qr(basis, mode="economic", pivoting=True, check_finite=False)
         diagonal = np.abs(np.diag(R))
         W = Q[:, diagonal > 1e-10 * diagonal[0]]  # an orthonormal basis of the span (at rest: real modes)
         Mr, Cr, Kr = (W.T @ (a @ W) for a in (pencil.M, pencil.C, pencil.K))
         try:
-            lam, Z = _dense_eig_unlimited(Mr, Cr, Kr)
+            lam = _dense_eigvals(Mr, Cr, Kr)
         except (np.linalg.LinAlgError, ValueError):
             return None
-        lam, X = _underdamped(lam, W @ Z, pencil.M, pencil.K)
+        lam = lam[_is_underdamped(lam, pencil.M, pencil.K)]
         if lam.size < min(self.keep, carried.roots.size):
             return None
-        nearest = np.argsort(np.abs(lam), kind="stable")[:self.keep]
-        lam, X = lam[nearest], X[:, nearest]
+        lam = lam[np.argsort(np.abs(lam), kind="stable")[:self.keep]]
+        X = W @ _null_vectors(Mr, Cr, Kr, lam)
         before, after = np.abs(carried.roots), np.abs(lam)
         common = min(before.size, after.size)
         drift = float(np.max(np.abs(after[:common] - before[:common])))
         if after.size > self.count and before[-1] - after[self.count - 1] <= 2 * drift:
             return None
-        chosen = np.arange(min(self.count, lam.size)) if only is None else np.array([only(X[:, :self.count])])
+        chosen = (np.arange(min(self.count, lam.size)) if choose is None
+                  else np.asarray(choose(X[:, :self.count]), dtype=int))
         ritz = lam[chosen]
         refined, vectors = _refine_steps(pencil, ritz, X[:, chosen])
         if np.any(np.abs(refined - ritz) > CONTINUATION_STEP * np.abs(refined)):
@@ -750,7 +831,7 @@ class _Sweep:
         lam, X = lam.copy(), X.copy()
         lam[chosen], X[:, chosen] = refined, vectors
         order = np.argsort(np.abs(lam), kind="stable")
-        return _Carried(lam[order], X[:, order])
+        return _Carried(lam[order], X[:, order]), refined, vectors
 
 
 # --------------------------------------------------------------------------- Campbell
@@ -803,15 +884,8 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
     if progress is not None:
         progress(1, total)
     for i in range(1, total):
-        candidates, carried[i] = sweep.modes(speeds[i], carried[i - 1])
-        previous = np.array([m.shape for m in current]).T
-        table = _mac_matrix(previous, np.array([m.shape for m in candidates]).T)
-        rows, cols = linear_sum_assignment(-table)
-        tracked = list(current)
-        for r, c in zip(rows, cols):
-            tracked[r] = candidates[c]
-            macs[i - 1, r] = table[r, c]
-        current = tracked
+        current, macs[i - 1], carried[i] = sweep.track(speeds[i], carried[i - 1],
+                                                       np.array([m.shape for m in current]).T)
         store(i, current)
         if progress is not None:
             progress(i + 1, total)

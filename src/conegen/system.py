@@ -159,6 +159,26 @@ class RotorSystem:
         return matrix[self.free]
 
     @cached_property
+    def _bearing_slots(self) -> np.ndarray:
+        """(bearings, 2): the free-DOF positions of each bearing node's v and w (-1: fixed)."""
+        position = np.full(self.n_dofs, -1)
+        position[self.free] = np.arange(self.free.size)
+        return np.array([[position[self.dofs.index(b.node, kind)] for kind in ("v", "w")]
+                         for b in self.rotor.bearings], dtype=int).reshape(-1, 2)
+
+    def _free_bearing_matrices(self, speed: float) -> tuple[sps.csr_matrix, sps.csr_matrix]:
+        """``bearing_matrices`` on the free DOFs, built there directly (what a sweep calls per speed)."""
+        n = self.free.size
+        slots = self._bearing_slots
+        coefficients = [b.coefficients(speed) for b in self.rotor.bearings]
+        rows = np.broadcast_to(slots[:, :, None], (slots.shape[0], 2, 2))
+        cols = np.broadcast_to(slots[:, None, :], (slots.shape[0], 2, 2))
+        keep = (rows >= 0) & (cols >= 0)
+        index = (rows[keep], cols[keep])
+        return tuple(sps.csr_matrix((np.array([c[part] for c in coefficients]).reshape(-1, 2, 2)[keep], index),
+                                    shape=(n, n)) for part in (0, 1))
+
+    @cached_property
     def _free_parts(self) -> dict[str, sps.csr_matrix]:
         """The speed-independent matrices on the free DOFs, reduced once (what every
         ``fixed_frame`` call of a sweep combines)."""
@@ -169,7 +189,7 @@ class RotorSystem:
     def fixed_frame(self, speed: float, whirl: float | None = None) -> tuple[sps.csr_matrix, ...]:
         """(M, C, K) on the free DOFs at spin speed Omega (rad/s); hysteretic internal
         damping needs the whirl speed omega (rad/s, signed: > 0 forward)."""
-        Kb, Cb = (self.reduce(a) for a in self.bearing_matrices(speed))
+        Kb, Cb = self._free_bearing_matrices(speed)
         parts = self._free_parts
         C = Cb + parts["Dv"] - speed * parts["G"]
         K = parts["K"] + Kb - speed * parts["KCv"]
