@@ -605,3 +605,33 @@ def test_pencil_band_and_sparse_factorisations_agree(monkeypatch, fraction):
     dense = an.modes(system, 700.0, 6, solver="dense")
     np.testing.assert_allclose(sparse.frequency_hz, dense.frequency_hz, rtol=1e-10)
     np.testing.assert_allclose([m.log_dec for m in sparse.modes], [m.log_dec for m in dense.modes], atol=1e-9)
+
+
+@pytest.mark.parametrize("f, low, high", [
+    (lambda x: x**3 - 2 * x - 5, 2.0, 3.0), (lambda x: math.cos(x) - x, 0.0, 1.0),
+    (lambda x: math.exp(x) - 1e6, 0.0, 20.0), (lambda x: 1e-8 * math.atan(x - 0.3), -5.0, 5.0),
+    (lambda x: x - 1e-3, 0.0, 1e4), (lambda x: math.tanh(50 * (x - 0.7)), 0.0, 1.0)])
+def test_root_finder_equals_brentq(f, low, high):
+    """``analysis._root`` (Illinois regula falsi, used instead of scipy.optimize for its import
+    cost) finds brentq's root to the tolerance asked (1e-12 of the bracket end)."""
+    xtol = 1e-12 * high
+    exact = scipy.optimize.brentq(f, low, high, xtol=xtol / 10, rtol=1e-15)
+    assert abs(an._root(f, low, high, xtol=xtol, rtol=1e-14) - exact) <= 2 * xtol + 1e-14 * abs(exact)
+    with pytest.raises(ValueError, match="does not bracket"):
+        an._root(lambda x: x * x + 1, -1.0, 1.0, xtol=1e-9)
+
+
+def test_assignment_equals_linear_sum_assignment():
+    """``analysis._assignment`` (scipy.sparse.csgraph matching on 1 + MAC) reaches the optimum of
+    ``scipy.optimize.linear_sum_assignment`` on 300 seeded random MAC-like tables (rows <= columns,
+    30 % exact zeros), and assigns distinct columns."""
+    rng = np.random.default_rng(20261216)
+    for _ in range(300):
+        rows, cols = rng.integers(1, 12), 0
+        cols = rows + rng.integers(0, 5)
+        table = rng.random((rows, cols))
+        table[rng.random((rows, cols)) < 0.3] = 0.0
+        assigned = an._assignment(table)
+        r, c = scipy.optimize.linear_sum_assignment(-table)
+        assert len(set(assigned)) == rows
+        assert table[np.arange(rows), assigned].sum() == pytest.approx(table[r, c].sum(), rel=1e-12, abs=1e-12)

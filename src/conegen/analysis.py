@@ -82,7 +82,7 @@ import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
-from scipy.optimize import brentq, linear_sum_assignment
+from scipy.sparse.csgraph import min_weight_full_bipartite_matching
 
 from .system import RotorSystem
 
@@ -232,6 +232,44 @@ class Static:
 
 
 # --------------------------------------------------------------------------- helpers
+
+def _assignment(table: np.ndarray) -> np.ndarray:
+    """The column assigned to each row (rows <= columns) maximising the total of ``table`` >= 0
+    (a MAC table): ``scipy.sparse.csgraph.min_weight_full_bipartite_matching`` on 1 + table,
+    every edge present (a MAC of exactly 0 stays an edge). scipy.sparse.csgraph rather than
+    ``scipy.optimize.linear_sum_assignment`` (the same optimum, tested): importing
+    scipy.optimize costs ~0.35 s of a ~2.9 s ``conegen campbell`` command here."""
+    rows, cols = min_weight_full_bipartite_matching(sps.csr_matrix(1.0 + table), maximize=True)
+    return cols[np.argsort(rows)]
+
+
+def _root(f: Callable[[float], float], low: float, high: float, xtol: float, rtol: float = 4e-16) -> float:
+    """A root of f bracketed by [low, high] (f(low) f(high) <= 0), to a last step (or bracket)
+    <= xtol + rtol |x|:
+    the Illinois variant of regula falsi (Dowell & Jarratt 1971; superlinear, never leaves the
+    bracket; bisection where an interpolate falls outside it). Here rather than ``scipy.optimize.brentq`` for the
+    import cost (``_assignment``); tests/test_analysis.py holds it against brentq."""
+    a, b, fa, fb = low, high, f(low), f(high)
+    if fa == 0:
+        return a
+    if fb == 0:
+        return b
+    if fa * fb > 0:
+        raise ValueError(f"_root: [{low!r}, {high!r}] does not bracket a root")
+    for _ in range(200):
+        c = b - fb * (b - a) / (fb - fa)
+        if not (a < c < b or b < c < a):
+            c = (a + b) / 2
+        fc = f(c)
+        if fc == 0 or min(abs(c - b), abs(b - a)) <= xtol + rtol * abs(c):
+            return c
+        if fc * fb < 0:  # the root is between b and c: a takes b's place
+            a, fa = b, fb
+        else:  # a is kept once more: halve its value (Illinois)
+            fa /= 2
+        b, fb = c, fc
+    return b
+
 
 def mac(x: np.ndarray, y: np.ndarray) -> float:
     """Modal assurance criterion of two complex shapes: |x^H y|^2 / ((x^H x)(y^H y))."""
@@ -724,20 +762,18 @@ class _Sweep:
               ) -> tuple[list[Mode], np.ndarray, _Carried | None]:
         """The modes at ``speed`` assigned one to one to the tracked shapes ``previous`` (full
         shapes, one column per track) among the lowest ``count``: the assignment of largest total
-        MAC (``scipy.optimize.linear_sum_assignment``) on the Ritz vectors, then only the
+        MAC (``_assignment``) on the Ritz vectors, then only the
         assigned roots refined. Returns the modes in the order of the tracks, the MAC of each
         with its previous shape, and what to carry on."""
         if self.system.hysteretic:
             candidates = modes(self.system, speed, self.count).modes
             table = _mac_matrix(previous, np.array([m.shape for m in candidates]).T)
-            rows, cols = linear_sum_assignment(-table)
-            assigned = cols[np.argsort(rows)]
+            assigned = _assignment(table)
             return [candidates[c] for c in assigned], table[np.arange(len(assigned)), assigned], None
         free = previous[self.system.free]
 
         def assign(X: np.ndarray) -> np.ndarray:
-            rows, cols = linear_sum_assignment(-_mac_matrix(free, X))
-            return cols[np.argsort(rows)]
+            return _assignment(_mac_matrix(free, X))
 
         M, C, K = self.system.fixed_frame(speed)
         continued = self._continue(_Pencil(M, C, K), carried, assign) if carried is not None else None
@@ -842,13 +878,13 @@ def campbell(system: RotorSystem, speeds: Sequence[float], k: int = 12, *, order
     (increasing, rad/s) by shape correlation, not by frequency order: at each speed the
     k + 4 lowest modes are candidates, and the MAC matrix between the tracked shapes at
     the previous speed and the candidates is assigned one to one
-    (``scipy.optimize.linear_sum_assignment`` maximising the total MAC). The modes at each
+    (``_assignment``, maximising the total MAC). The modes at each
     speed are those ``modes`` gives, computed by continuation from the previous speed
     (``_Sweep``).
 
     Critical speeds: where a tracked mode's frequency crosses the excitation
     order * Omega / 2 pi, bracketed by neighbouring samples (sign change of
-    2 pi f(Omega) - order Omega) and refined by ``scipy.optimize.brentq`` on the tracked
+    2 pi f(Omega) - order Omega) and refined by ``_root`` (regula falsi) on the tracked
     mode (the candidate with the largest MAC to the bracket's left shape, continued from
     the bracket's left sample) to ~1e-12 relative. ``progress(i, total)`` is called after
     each speed."""
@@ -918,10 +954,10 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
 def _critical(sweep: _Sweep, bracket: np.ndarray, root: complex, shape: np.ndarray, carried: _Carried | None,
               order: float) -> tuple[float, Mode]:
     """The crossing of order * Omega by a tracked mode inside ``bracket`` (its two samples), the
-    mode known at the left sample (``root``, ``shape``, what was ``carried`` there): brentq on
+    mode known at the left sample (``root``, ``shape``, what was ``carried`` there): ``_root`` on
     |Im lambda(Omega)| - order Omega with lambda followed from the left sample (``_Sweep.follow``),
     the root then checked by the shape-tracked mode (``_Sweep.tracked``, Rayleigh-Ritz on the left
-    sample's modes): when following fails or lands on another root (1e-9 relative), brentq is
+    sample's modes): when following fails or lands on another root (1e-9 relative), the search is
     repeated on the tracked mode itself."""
     low, high = float(bracket[0]), float(bracket[1])
 
@@ -935,14 +971,14 @@ def _critical(sweep: _Sweep, bracket: np.ndarray, root: complex, shape: np.ndarr
         return abs(sweep.tracked(speed, carried, shape).eigenvalue.imag) - order * speed
 
     try:
-        crossing = brentq(followed, low, high, xtol=1e-12 * high, rtol=1e-14)
+        crossing = _root(followed, low, high, xtol=1e-12 * high, rtol=1e-14)
         mode = sweep.tracked(crossing, carried, shape)
         lam = sweep.follow(crossing, root, shape)
         if lam is not None and abs(mode.eigenvalue - lam) <= 1e-9 * abs(lam):
             return crossing, mode
     except _FollowFailed:
         pass
-    crossing = brentq(tracked, low, high, xtol=1e-12 * high, rtol=1e-14)
+    crossing = _root(tracked, low, high, xtol=1e-12 * high, rtol=1e-14)
     return crossing, sweep.tracked(crossing, carried, shape)
 
 
@@ -1014,7 +1050,7 @@ def stability(system: RotorSystem, speeds: Sequence[float], k: int = 12, *,
     """Onset of instability: the first speed where the lowest log decrement of the ``k``
     lowest modes falls below zero. The sampled ``speeds`` bracket it (the first sample
     with log decrement < -STABILITY_TOL after one with >= -STABILITY_TOL; tolerance of the
-    round-off of undamped modes), refined by ``brentq`` on
+    round-off of undamped modes), refined by ``_root`` on
     min log_dec(Omega) + STABILITY_TOL to 1e-6 relative (the shift moves the root by
     STABILITY_TOL / slope, negligible). If the first sample is already unstable the
     onset is that sample; None if every sample is stable. ``progress(i, total)`` is called
@@ -1041,7 +1077,7 @@ def stability(system: RotorSystem, speeds: Sequence[float], k: int = 12, *,
     i = int(unstable[0])
     if i == 0:
         return Stability(float(speeds[0]), sampled[0][1], log_dec)
-    onset = brentq(lambda s: lowest(s)[0] + STABILITY_TOL, speeds[i - 1], speeds[i],
+    onset = _root(lambda s: lowest(s)[0] + STABILITY_TOL, speeds[i - 1], speeds[i],
                    xtol=1e-7 * speeds[i], rtol=1e-6)
     return Stability(float(onset), lowest(onset)[1], log_dec)
 
