@@ -240,7 +240,7 @@ def markdown(camp, scaling, build) -> str:
                 "|---|---:|---:|---|",
                 f"| conegen `analysis.campbell(..., orders=())` (in process, median of {camp['repeats']}) | "
                 f"{fmt_time(camp['t_conegen'])} | {r1:.0f}× | >= 50×: **{'MET' if r1 >= 50 else 'NOT MET'}** |",
-                f"| conegen `analysis.campbell` with the order-1 critical-speed search (brentq), 1 run | "
+                f"| conegen `analysis.campbell` with the order-1 critical-speed search, 1 run | "
                 f"{fmt_time(camp['t_orders'])} | {camp['t_ross'] / camp['t_orders']:.0f}× | |",
                 f"| `conegen campbell MODEL.toml` (subprocess, process start and the critical-speed search included, "
                 f"median of {camp['repeats']}) | "
@@ -273,9 +273,11 @@ def markdown(camp, scaling, build) -> str:
         per_c = camp["t_conegen"] / camp["n_speeds"]
         per_r = camp["t_ross"] / camp["n_speeds"]
         solvers = sorted({r["solver"] for r in rows})
-        out += [f"Notes. (i) conegen's `analysis.campbell` costs {per_c * 1e3:.0f} ms per speed (`modes` with k + 4 "
-                "candidates: ARPACK shift-invert, `dneupd` and the residual refinement dominate a profile; the "
-                f"order-1 critical-speed search adds brentq re-solves, {camp['t_orders'] / camp['t_conegen']:.1f}x), "
+        out += [f"Notes. (i) conegen's `analysis.campbell` costs {per_c * 1e3:.0f} ms per speed (continuation: "
+                "Rayleigh-Ritz on the previous speed's k + 4 + margin modes, then one banded-LU shift-invert "
+                "refinement per tracked root; the dense Ritz eigenvalues and the band LUs dominate a profile; "
+                "the order-1 critical-speed search, each root followed by shift-invert steps, adds "
+                f"{camp['t_orders'] / camp['t_conegen']:.1f}x), "
                 f"ROSS {per_r:.2f} s per speed (a dense state matrix of 2 x 6 DOFs per node built with `la.solve` "
                 "at every speed). The command adds process start and the critical-speed search. (ii) "
                 f"`solver=\"auto\"` chose {', '.join(solvers)} (``analysis.DENSE_LIMIT`` = {analysis.DENSE_LIMIT} "
