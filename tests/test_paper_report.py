@@ -87,6 +87,8 @@ def test_results_json_schema(written):
         assert K.shape == (n, 2, 2) and np.allclose(K, K.transpose(0, 2, 1), rtol=1e-12), key
     ratio = np.array(elastic["K_element"])[:, 0, 0] / np.array(elastic["K_elasticity"])[:, 0, 0]
     np.testing.assert_allclose(ratio, elastic["K11_ratio"], rtol=1e-12)
+    assert [g["matrix"] for g in data["generated"]][:2] == ["MT", "MR"]
+    assert all(g["nonzero_entries"] > 0 and g["denominator"] > 0 for g in data["generated"])
     assert _finite_numbers(data)
 
 

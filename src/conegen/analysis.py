@@ -808,15 +808,15 @@ class _Sweep:
         candidates, _ = self.modes(speed, None)
         return max(candidates, key=lambda m: mac(m.shape, reference))
 
-    def follow(self, speed: float, root: complex, shape: np.ndarray) -> complex | None:
-        """The root at ``speed`` reached from the eigenpair (``root``, full ``shape``) of a
-        nearby speed by repeated shift-invert steps of ``_refine`` (quadratic convergence:
-        until a step changes it by <= 1e-13 relative, at most FOLLOW_STEPS), if it ends with a
+    def follow(self, speed: float, root: complex, vector: np.ndarray) -> tuple[complex, np.ndarray] | None:
+        """The eigenpair at ``speed`` reached from (``root``, free-DOF ``vector``) of a nearby
+        speed by repeated shift-invert steps of ``_refine`` (quadratic convergence: until a
+        step changes the root by <= 1e-13 relative, at most FOLLOW_STEPS), if it ends with a
         backward error below CONTINUATION_TOL; else None. Cheap (a few band LUs): what the
         critical-speed search evaluates, its result then checked by ``tracked``."""
         M, C, K = self.system.fixed_frame(speed)
         pencil = _Pencil(M, C, K)
-        lam, X = np.array([complex(root)]), shape[self.system.free][:, None].astype(complex)
+        lam, X = np.array([complex(root)]), vector[:, None].astype(complex)
         for _ in range(FOLLOW_STEPS):
             new, X = _refine_steps(pencil, lam, X)
             converged = abs(new[0] - lam[0]) <= 1e-13 * abs(new[0])
@@ -825,7 +825,7 @@ class _Sweep:
                 break
         if _residual(pencil.M, pencil.C, pencil.K, lam[0], X[:, 0]) > CONTINUATION_TOL:
             return None
-        return complex(lam[0])
+        return complex(lam[0]), X[:, 0]
 
     def _continue(self, pencil: _Pencil, carried: _Carried,
                   choose: Callable[[np.ndarray], np.ndarray] | None = None
@@ -955,17 +955,20 @@ def _critical(sweep: _Sweep, bracket: np.ndarray, root: complex, shape: np.ndarr
               order: float) -> tuple[float, Mode]:
     """The crossing of order * Omega by a tracked mode inside ``bracket`` (its two samples), the
     mode known at the left sample (``root``, ``shape``, what was ``carried`` there): ``_root`` on
-    |Im lambda(Omega)| - order Omega with lambda followed from the left sample (``_Sweep.follow``),
+    |Im lambda(Omega)| - order Omega with lambda followed from the left sample, each evaluation
+    from the one before (``_Sweep.follow``),
     the root then checked by the shape-tracked mode (``_Sweep.tracked``, Rayleigh-Ritz on the left
     sample's modes): when following fails or lands on another root (1e-9 relative), the search is
     repeated on the tracked mode itself."""
     low, high = float(bracket[0]), float(bracket[1])
+    latest = [complex(root), shape[sweep.system.free]]  # each evaluation starts from the one before
 
     def followed(speed: float) -> float:
-        lam = sweep.follow(speed, root, shape)
-        if lam is None:
+        found = sweep.follow(speed, *latest)
+        if found is None:
             raise _FollowFailed
-        return abs(lam.imag) - order * speed
+        latest[:] = found
+        return abs(found[0].imag) - order * speed
 
     def tracked(speed: float) -> float:
         return abs(sweep.tracked(speed, carried, shape).eigenvalue.imag) - order * speed
@@ -973,8 +976,8 @@ def _critical(sweep: _Sweep, bracket: np.ndarray, root: complex, shape: np.ndarr
     try:
         crossing = _root(followed, low, high, xtol=1e-12 * high, rtol=1e-14)
         mode = sweep.tracked(crossing, carried, shape)
-        lam = sweep.follow(crossing, root, shape)
-        if lam is not None and abs(mode.eigenvalue - lam) <= 1e-9 * abs(lam):
+        found = sweep.follow(crossing, *latest)
+        if found is not None and abs(mode.eigenvalue - found[0]) <= 1e-9 * abs(found[0]):
             return crossing, mode
     except _FollowFailed:
         pass

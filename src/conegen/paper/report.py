@@ -111,7 +111,13 @@ def results_json(results: dict) -> dict:
     stepped_default["lengths"] = [json.loads(r.to_json()) for r in results["stepped"]]
     elastic = [r.to_json() for r in results["elasticity"]]
     audit = results["audit"]
+    from ..coefficients import load_tables
+
+    generated = [{"matrix": name, "title": table.title, "constant": table.constant, "l_power": table.l_power,
+                  "denominator": table.denominator, "nonzero_entries": len(table.entries)}
+                 for name, table in load_tables().items()]
     return _json_ready({
+        "generated": generated,
         "chimney": results["chimney"].to_json(),
         "stepped_cylinders": stepped_default,
         "elasticity": {**elastic[0], "lengths": elastic},
