@@ -12,7 +12,9 @@
       prebuilt elements (and with the element construction).
 
 Medians of ``--repeats`` (>= 5) runs; the ROSS Campbell (tens of seconds) is run
-``--ross-repeats`` times (default 1, said in the output). Ratios are from the same
+``--ross-repeats`` times (default 1, said in the output), warm (after a short call on another
+rotor: ROSS's first call in a process carries a one-time set-up of ~16 s here) and each on a
+fresh rotor (ROSS caches ``run_campbell`` per Rotor object). Ratios are from the same
 process run. ``--readme`` writes the tables into bench/README.md (its own section,
 the rest of the file kept). Timings are never asserted anywhere.
 """
@@ -138,8 +140,14 @@ def bench_campbell(repeats: int, ross_repeats: int, n_elements=100, n_speeds=50,
     t_conegen, result = median_time(lambda: analysis.campbell(system, speeds, k=n_modes, orders=()), repeats)
     t_orders, _ = median_time(lambda: analysis.campbell(system, speeds, k=n_modes), 1)
     progress(f"conegen campbell {t_conegen:.3g} s; ROSS run_campbell ...")
-    rotor_ross = to_ross_rotor(rotor)
-    t_ross, camp = median_time(lambda: rotor_ross.run_campbell(speeds, frequencies=n_modes), ross_repeats)
+    # ROSS caches run_campbell per Rotor object (a repeat on the same object takes ~0.02 s) and its
+    # first call in a process carries a one-time set-up (~16 s here): warm it up on a separate rotor
+    # and a few speeds, then time each repeat on a fresh, identical rotor
+    to_ross_rotor(rotor).run_campbell(speeds[:2], frequencies=n_modes)
+    fresh = [to_ross_rotor(rotor) for _ in range(ross_repeats)]
+    rotor_ross = fresh[0]
+    queue = list(fresh)
+    t_ross, camp = median_time(lambda: queue.pop().run_campbell(speeds, frequencies=n_modes), ross_repeats)
     # same frequencies: every lateral mode ROSS computed (run_campbell keeps its run_modal
     # results) against conegen's frequency-sorted modes at that speed
     worst, compared = 0.0, 0
@@ -245,7 +253,7 @@ def markdown(camp, scaling, build) -> str:
                 f"| `conegen campbell MODEL.toml` (subprocess, process start and the critical-speed search included, "
                 f"median of {camp['repeats']}) | "
                 f"{fmt_time(camp['t_cli'])} | {r2:.0f}× | >= 30×: **{'MET' if r2 >= 30 else 'NOT MET'}** |",
-                f"| ROSS 2.3 `run_campbell` (call alone, {camp['ross_repeats']} run"
+                f"| ROSS 2.3 `run_campbell` (call alone, warm, a fresh rotor each, {camp['ross_repeats']} run"
                 f"{'s, median' if camp['ross_repeats'] > 1 else ''}) | {fmt_time(camp['t_ross'])} | 1× | |",
                 "",
                 f"Same frequencies: max relative difference {camp['worst']:.1e} over the {camp['compared']} "
