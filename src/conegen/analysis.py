@@ -360,21 +360,34 @@ def _dense_eig(M, C, K) -> tuple[np.ndarray, np.ndarray]:
     return _dense_eig_unlimited(M, C, K)
 
 
-def _dense_eig_unlimited(M, C, K) -> tuple[np.ndarray, np.ndarray]:
+def _state_form(M, C, K) -> tuple[np.ndarray, np.ndarray | None]:
+    """The dense first-order pencil (A, B) of the module docstring: B^-1 A with B = None when M
+    is positive definite (Cholesky), else (A, B) as they are (a generalised problem)."""
     Md, Cd, Kd = (a.toarray() if sps.issparse(a) else np.asarray(a) for a in (M, C, K))
     n = Md.shape[0]
     try:
         factor = sla.cho_factor(Md)
-        A = np.zeros((2 * n, 2 * n))
-        A[:n, n:] = np.eye(n)
-        A[n:, :n] = -sla.cho_solve(factor, Kd)
-        A[n:, n:] = -sla.cho_solve(factor, Cd)
-        lam, Z = sla.eig(A)
     except np.linalg.LinAlgError:  # M not positive definite: the generalised form
         A = np.block([[np.zeros((n, n)), np.eye(n)], [-Kd, -Cd]])
         B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), Md]])
-        lam, Z = sla.eig(A, B)
-    return lam, Z[:n]
+        return A, B
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -sla.cho_solve(factor, Kd)
+    A[n:, n:] = -sla.cho_solve(factor, Cd)
+    return A, None
+
+
+def _dense_eig_unlimited(M, C, K) -> tuple[np.ndarray, np.ndarray]:
+    A, B = _state_form(M, C, K)
+    lam, Z = sla.eig(A, B)
+    return lam, Z[:A.shape[0] // 2]
+
+
+def _dense_eigvals(M, C, K) -> np.ndarray:
+    """All roots of the (small, dense) first-order pencil, without vectors (``_dense_eig``)."""
+    A, B = _state_form(M, C, K)
+    return sla.eigvals(A, B, overwrite_a=True, check_finite=False)
 
 
 class _Pencil:
@@ -400,7 +413,8 @@ class _Pencil:
 
     def factor(self, s: complex) -> Callable[[np.ndarray], np.ndarray]:
         """x = P(s)^-1 b (b of shape (n,) or (n, r)); real arithmetic for a real s.
-        ``np.linalg.LinAlgError`` when P(s) is exactly singular."""
+        ``np.linalg.LinAlgError`` when P(s) is exactly singular; a banded solver also carries
+        ``pivot_ratio``, min |u_ii| / max |u_ii| of its LU."""
         real = complex(s).imag == 0
         s = complex(s).real if real else complex(s)
         if not self.banded:
@@ -424,33 +438,10 @@ class _Pencil:
             if real and np.iscomplexobj(b):
                 return trs(lu, lower, upper, b.real, pivots)[0] + 1j * trs(lu, lower, upper, b.imag, pivots)[0]
             return trs(lu, lower, upper, b, pivots)[0]
+        diagonal = np.abs(lu[lower + upper])
+        # min |u_ii| / max |u_ii|: ~eps when P(s) is singular to working precision (K of a free rotor)
+        solve.pivot_ratio = float(diagonal.min() / diagonal.max()) if diagonal.max() > 0 else 0.0
         return solve
-
-    def pivot_ratio(self, s: float) -> float:
-        """min |u_ii| / max |u_ii| of the LU at s (banded; 1 otherwise): ~eps when P(s) is
-        singular to working precision, e.g. K of a free rotor."""
-        if not self.banded:
-            return 1.0
-        ab = self.bands[2] + s * (self.bands[1] + s * self.bands[0])
-        lu, _, info = lapack.dgbtrf(ab, self.lower, self.upper, overwrite_ab=1)
-        diagonal = np.abs(lu[self.lower + self.upper])
-        return 0.0 if info != 0 or diagonal.max() == 0 else float(diagonal.min() / diagonal.max())
-
-
-def _dense_eigvals(M, C, K) -> np.ndarray:
-    """All roots of the (small, dense) first-order pencil, without vectors (``_dense_eig``)."""
-    n = M.shape[0]
-    try:
-        factor = sla.cho_factor(M)
-        A = np.zeros((2 * n, 2 * n))
-        A[:n, n:] = np.eye(n)
-        A[n:, :n] = -sla.cho_solve(factor, K)
-        A[n:, n:] = -sla.cho_solve(factor, C)
-        return sla.eigvals(A, overwrite_a=True, check_finite=False)
-    except np.linalg.LinAlgError:  # M not positive definite: the generalised form
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
-        B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
-        return sla.eigvals(A, B)
 
 
 def _null_vectors(M, C, K, lam: np.ndarray) -> np.ndarray:
@@ -514,11 +505,12 @@ def _sparse_eig(M, C, K, count: int, sigma: complex = 0.0) -> tuple[np.ndarray, 
     n = M.shape[0]
     pencil = _Pencil(M, C, K)
     sigma = complex(sigma)
-    if sigma == 0 and pencil.pivot_ratio(0.0) < 1e-13:  # a rigid-body root at 0: shift off it
-        sigma = 1e-3j * math.sqrt(abs(K.diagonal()).max() / abs(M.diagonal()).max())
     try:
         solve = pencil.factor(sigma)
     except np.linalg.LinAlgError:
+        solve = None
+    if solve is None or (sigma == 0 and getattr(solve, "pivot_ratio", 1.0) < 1e-13):
+        # singular at the shift (a rigid-body root at 0, a free rotor): shift off it
         sigma += 1e-3j * math.sqrt(abs(K.diagonal()).max() / abs(M.diagonal()).max())
         solve = pencil.factor(sigma)
     s = sigma.real if sigma.imag == 0 else sigma

@@ -33,10 +33,11 @@ class PlotUnavailable(RuntimeError):
 
 def available() -> None:
     """Raise ``PlotUnavailable`` unless matplotlib can be imported (check before a long computation)."""
-    _figure()
+    new_figure()
 
 
-def _figure(**kwargs):
+def new_figure(**kwargs):
+    """A matplotlib ``Figure`` (no pyplot state); ``PlotUnavailable`` without matplotlib."""
     try:
         from matplotlib.figure import Figure
     except ImportError as error:
@@ -45,7 +46,8 @@ def _figure(**kwargs):
     return Figure(**kwargs)
 
 
-def _save(figure, path) -> Path:
+def save_png(figure, path) -> Path:
+    """Write ``figure`` as a PNG (120 dpi) at ``path`` (a .png name; folders made)."""
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise ValueError(f"{path}: plots are written as PNG (a .png file name)")
@@ -66,7 +68,7 @@ def _whirl_scatter(axes, speeds_rpm: np.ndarray, values: np.ndarray, whirl: np.n
 
 def plot_campbell(campbell, path) -> Path:
     """Campbell diagram of ``analysis.campbell`` (frequency in Hz against rev/min)."""
-    figure = _figure(figsize=(8, 5.5), layout="constrained")
+    figure = new_figure(figsize=(8, 5.5), layout="constrained")
     axes = figure.add_subplot()
     rpm = np.asarray(campbell.speeds, dtype=float) / RPM
     frequency = np.asarray(campbell.frequency_hz, dtype=float)
@@ -95,13 +97,13 @@ def plot_campbell(campbell, path) -> Path:
     axes.set_title("Campbell diagram")
     axes.grid(True, alpha=0.3)
     axes.legend(loc="upper left", fontsize=8)
-    return _save(figure, path)
+    return save_png(figure, path)
 
 
 def plot_mode_shape(system, mode, path) -> Path:
     """The orbits of a mode (``analysis.Mode``, full-DOF complex ``shape``) along the shaft:
     a 3-D view and the v and w views, normalised to the largest translation."""
-    figure = _figure(figsize=(10, 5.5), layout="constrained")
+    figure = new_figure(figsize=(10, 5.5), layout="constrained")
     shape = np.asarray(mode.shape)
     if shape.shape[0] != system.n_dofs:
         shape = system.expand(shape)
@@ -136,12 +138,12 @@ def plot_mode_shape(system, mode, path) -> Path:
         if row == 1:
             axes.set_xlabel("x (m)")
     figure.suptitle(f"{mode.frequency_hz:.2f} Hz, {mode.whirl} whirl, log dec {mode.log_dec:.4g}")
-    return _save(figure, path)
+    return save_png(figure, path)
 
 
 def plot_unbalance_response(response, path) -> Path:
     """Bode plots of ``analysis.unbalance_response``: amplitude (log) and phase per node, v and w."""
-    figure = _figure(figsize=(8, 7), layout="constrained")
+    figure = new_figure(figsize=(8, 7), layout="constrained")
     rpm = np.asarray(response.speeds, dtype=float) / RPM
     amplitude_axes = figure.add_subplot(2, 1, 1)
     phase_axes = figure.add_subplot(2, 1, 2, sharex=amplitude_axes)
@@ -167,7 +169,7 @@ def plot_unbalance_response(response, path) -> Path:
     phase_axes.set_ylim(-180, 180)
     phase_axes.set_yticks(range(-180, 181, 90))
     phase_axes.grid(True, alpha=0.3)
-    return _save(figure, path)
+    return save_png(figure, path)
 
 
 def plot_stability(result, path, speeds_rad_s=None) -> Path:
@@ -179,7 +181,7 @@ def plot_stability(result, path, speeds_rad_s=None) -> Path:
         raise ValueError("plot_stability: the speeds of the sweep are needed (speeds_rad_s)")
     rpm = np.asarray(speeds, dtype=float) / RPM
     log_dec = np.asarray(result.log_dec, dtype=float)
-    figure = _figure(figsize=(8, 5), layout="constrained")
+    figure = new_figure(figsize=(8, 5), layout="constrained")
     axes = figure.add_subplot()
     whirl = getattr(result, "whirl", None)
     if log_dec.ndim == 2 and whirl is not None:
@@ -202,4 +204,4 @@ def plot_stability(result, path, speeds_rad_s=None) -> Path:
     axes.set_title("stability")
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize=8)
-    return _save(figure, path)
+    return save_png(figure, path)

@@ -50,6 +50,7 @@ from ..model import (
     Support,
     hollow_circle_shear_factor,
 )
+from ..plots import new_figure, save_png
 from ..system import assemble
 from .spectral import Converged, converged_frequencies
 
@@ -245,12 +246,7 @@ def figure(result: ChimneyStudy, path, modes: tuple[int, ...] = (1, 4, 7, 10)) -
     """Log-log convergence plot (PNG): |relative error| against the number of elements for
     ``modes`` (1-based), nodal shear solid with filled markers, condensed dashed with open ones,
     black lines in the paper's style; dotted guides of slope -4 (nodal) and -2 (condensed)."""
-    from matplotlib.figure import Figure
-
-    path = Path(path)
-    if path.suffix.lower() != ".png":
-        raise ValueError(f"{path}: the figure is written as PNG (a .png file name)")
-    fig = Figure(figsize=(6.0, 4.8), layout="constrained")
+    fig = new_figure(figsize=(6.0, 4.8), layout="constrained")
     axes = fig.add_subplot()
     n = np.array(result.elements, dtype=float)
     markers = ("o", "s", "^", "D", "v", "<", ">", "p", "h", "*")
@@ -275,6 +271,4 @@ def figure(result: ChimneyStudy, path, modes: tuple[int, ...] = (1, 4, 7, 10)) -
                    else "TAPERED CHIMNEY", fontsize=10)
     axes.grid(True, which="major", color="0.85", lw=0.5)
     axes.legend(fontsize=7, ncols=2, frameon=False)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, format="png", dpi=120)
-    return path
+    return save_png(fig, path)

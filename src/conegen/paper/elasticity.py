@@ -67,7 +67,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
@@ -83,6 +82,8 @@ from threadpoolctl import threadpool_limits
 
 from ..element import Cone, Material, element_matrices
 from ..model import hollow_circle_shear_factor
+from ..plots import new_figure, save_png
+from . import write_atomic
 
 __all__ = ["ANGLES_DEG", "DEFAULT_CACHE", "DEFAULT_LENGTH", "NU", "SOLVER_VERSION", "AngleConvergence",
            "ConeGeometry", "E", "ElasticityComparison", "LevelResult", "MeshSpec", "cache_key", "conclusions",
@@ -473,13 +474,6 @@ def cache_key(geometry: ConeGeometry, young: float = E, nu: float = NU, mesh: Me
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
-
-
 def _level_from_json(data: dict) -> LevelResult:
     return LevelResult(tuple(data["counts"]), int(data["dofs"]),
                        tuple(tuple(row) for row in data["flexibility"]), float(data["seconds"]))
@@ -509,9 +503,9 @@ def _cone(geometry: ConeGeometry, young: float, nu: float, mesh: MeshSpec, harmo
             pass
     levels, references = _solve_cone(geometry, young, nu, mesh, harmonic)
     if path is not None:
-        _write_atomic(path, json.dumps({"key": key, "inputs": _inputs(geometry, young, nu, mesh, harmonic),
+        write_atomic(path, json.dumps({"key": key, "inputs": _inputs(geometry, young, nu, mesh, harmonic),
                                         "levels": [asdict(v) for v in levels],
-                                        "harmonic": [asdict(v) for v in references]}, indent=1))
+                                        "harmonic": [asdict(v) for v in references]}, indent=1).encode("utf-8"))
     return levels, references, False
 
 
@@ -641,18 +635,12 @@ def conclusions(results: Sequence[ElasticityComparison]) -> str:
     return " ".join(parts)
 
 
-def _figure(**kwargs):
-    from matplotlib.figure import Figure
-
-    return Figure(**kwargs)
-
-
 _MARKERS = {"K11": "*", "K12": "o", "K22": "+"}
 
 
 def figure(result: ElasticityComparison, path) -> Path:
     """Fig. 8: element / elasticity stiffness ratio of K11, K12, K22 against the cone angle (PNG)."""
-    fig = _figure(figsize=(6.0, 4.5))
+    fig = new_figure(figsize=(6.0, 4.5))
     ax = fig.add_subplot()
     for term in TERMS:
         ax.plot(result.angles_deg, result.ratio(term), color="black", marker=_MARKERS[term], markersize=8,
@@ -663,14 +651,14 @@ def figure(result: ElasticityComparison, path) -> Path:
     ax.set_ylabel("STIFFNESS RATIO")
     ax.legend(title="TERM", frameon=False)
     ax.set_title(f"Single beam element / 3D elasticity, L = {result.length_m:g} m", fontsize=10)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def convergence_figure(result: ElasticityComparison, path) -> Path:
     """|K_level - K_inf| / |K_inf| against dofs, per term and angle (log-log), with the harmonic reference."""
     from matplotlib.ticker import NullFormatter
 
-    fig = _figure(figsize=(11.0, 3.8))
+    fig = new_figure(figsize=(11.0, 3.8))
     axes = fig.subplots(1, 3, sharey=True)
     for i, (ax, term) in enumerate(zip(axes, TERMS)):
         for c in result.convergence:
@@ -687,11 +675,4 @@ def convergence_figure(result: ElasticityComparison, path) -> Path:
     axes[0].legend(fontsize=8)
     fig.suptitle(f"Mesh convergence, L = {result.length_m:g} m (dotted: |harmonic - extrapolated|)", fontsize=10)
     fig.tight_layout()
-    return _save(fig, path)
-
-
-def _save(fig, path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, format="png", dpi=120)
-    return path
+    return save_png(fig, path)

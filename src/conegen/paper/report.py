@@ -16,7 +16,6 @@ from __future__ import annotations
 import base64
 import json
 import math
-import os
 import sys
 import time
 from collections.abc import Callable
@@ -24,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import chimney, elasticity, stepped
+from . import chimney, elasticity, stepped, write_atomic
 
 #: Lengths (m) of the cones of Examples 2 and 3 (the paper does not give its length).
 STEPPED_LENGTHS = stepped.LENGTHS
@@ -66,12 +65,6 @@ def _json_ready(value):
     if isinstance(value, np.integer):
         return int(value)
     return value
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_bytes(data)
-    tmp.replace(path)
 
 
 # --------------------------------------------------------------------------- running the examples
@@ -321,7 +314,7 @@ def write(out: Path, *, cache: Path, recompute: bool = False, progress: Progress
         return "data:image/png;base64," + base64.b64encode((out / name).read_bytes()).decode("ascii")
 
     html = html_document(document(results, image=embedded), "conegen report")
-    _write_atomic(out / "results.json", (json.dumps(results_json(results), indent=1, sort_keys=True) + "\n").encode())
-    _write_atomic(out / "report.md", text.encode("utf-8"))
-    _write_atomic(out / "report.html", html.encode("utf-8"))
+    write_atomic(out / "results.json", (json.dumps(results_json(results), indent=1, sort_keys=True) + "\n").encode())
+    write_atomic(out / "report.md", text.encode("utf-8"))
+    write_atomic(out / "report.html", html.encode("utf-8"))
     return results

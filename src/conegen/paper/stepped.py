@@ -65,6 +65,7 @@ from threadpoolctl import threadpool_limits
 
 from ..element import Cone, Material, element_matrices
 from ..model import hollow_circle_shear_factor
+from ..plots import new_figure, save_png
 
 __all__ = ["ANGLES_DEG", "DEFAULT_LENGTH", "LENGTHS", "NU", "RHO", "RULES", "SUBELEMENTS", "ConeRow", "E", "G",
            "SteppedResult", "cone_radii", "cone_table", "cylinder_radii", "exact_free_end_stiffness", "free_end",
@@ -406,24 +407,18 @@ def _draw(axes, result: SteppedResult, term: str) -> None:
     axes.tick_params(direction="in")
 
 
-def _figure(**kwargs):
-    from matplotlib.figure import Figure  # matplotlib is optional (conegen[plot])
-
-    return Figure(**kwargs)
-
-
 def plot_term(result: SteppedResult, term: str, path) -> Path:
     """One of Figs 5, 6, 7, 9, 10 (``term`` K11, K12, K22, f1, f2) as a PNG, in the paper's style."""
     if term not in _FIGURES:
         raise ValueError(f"term: expected one of {TERMS}, got {term!r}")
     number, _, title = _FIGURES[term]
-    figure = _figure(figsize=(5.5, 4.5))
+    figure = new_figure(figsize=(5.5, 4.5))
     axes = figure.add_subplot()
     _draw(axes, result, term)
     axes.legend(title="CONE ANGLE", frameon=False, handlelength=1.0, fontsize=8)
     axes.set_title(f"Fig. {number} (reconstructed, L = {100 * result.length_m:g} cm): {title}", fontsize=9)
     figure.tight_layout()
-    return _save(figure, path)
+    return save_png(figure, path)
 
 
 def plot_figures(result: SteppedResult, directory) -> tuple[Path, ...]:
@@ -434,7 +429,7 @@ def plot_figures(result: SteppedResult, directory) -> tuple[Path, ...]:
 def plot_lengths(results, path) -> Path:
     """A panel: one row per term (Figs 5, 6, 7, 9, 10), one column per length."""
     results = tuple(results)
-    figure = _figure(figsize=(3.2 * len(results), 2.6 * len(TERMS)))
+    figure = new_figure(figsize=(3.2 * len(results), 2.6 * len(TERMS)))
     grid = figure.subplots(len(TERMS), len(results), squeeze=False)
     for column, result in enumerate(results):
         for row, term in enumerate(TERMS):
@@ -443,13 +438,4 @@ def plot_lengths(results, path) -> Path:
             axes.set_title(f"Fig. {_FIGURES[term][0]} ({term}), L = {100 * result.length_m:g} cm", fontsize=8)
     grid[0, 0].legend(frameon=False, handlelength=1.0, fontsize=7)
     figure.tight_layout()
-    return _save(figure, path)
-
-
-def _save(figure, path) -> Path:
-    path = Path(path)
-    if path.suffix.lower() != ".png":
-        raise ValueError(f"{path}: figures are written as PNG (a .png file name)")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, format="png", dpi=120)
-    return path
+    return save_png(figure, path)
