@@ -8,6 +8,10 @@ PIP    := $(PYTHON) -m pip --python $(PY)
 DERIVE := $(VENV)/.derive-stamp
 MAIN   := $(VENV)/.main-stamp
 STAMP  := $(VENV)/.installed-stamp
+# The package's bytecode, as a regular (non-editable) pip install compiles it: an editable install
+# leaves that to the first import, which cannot write it where PYTHONDONTWRITEBYTECODE is set
+# (then every `conegen` command recompiles ~0.3 s of source). Stale files are ignored by Python.
+COMPILE = $(PY) -m compileall -q src generated
 REPORT := build/report
 CACHE  := build/cache
 # The verification `make` runs: every kernel (NumPy, C) against exact rational evaluation of the
@@ -32,11 +36,13 @@ $(DERIVE): pyproject.toml | $(PY)
 # What `make` needs: the package, the paper's examples (scikit-fem, matplotlib, markdown), pytest.
 $(MAIN): pyproject.toml $(DERIVE)
 	$(PIP) install --quiet -e '.[paper,check]'
+	$(COMPILE)
 	touch $@
 
 # The package and everything the tests and benchmarks use.
 $(STAMP): pyproject.toml $(DERIVE)
 	$(PIP) install --quiet -e '.[test]'
+	$(COMPILE)
 	touch $@
 
 generate: $(DERIVE)
@@ -63,6 +69,7 @@ test: $(STAMP)
 	$(PY) -m pytest -q -p no:cacheprovider
 
 bench: $(STAMP)
+	$(COMPILE)
 	$(PY) -m bench.run
 	$(PY) -m bench.rotor  # bench-rotor: the rotor layer vs ROSS (bench/rotor.py)
 

@@ -593,6 +593,40 @@ def test_campbell_critical_speeds_equal_a_search_on_full_solves():
         assert c.speed == pytest.approx(exact, rel=1e-9)
 
 
+@pytest.mark.parametrize("shear", ["condensed", "nodal"])
+def test_pencil_family_equals_fixed_frame(shear):
+    """What a sweep forms per speed (``_PencilFamily.at``: data arrays on fixed patterns) is
+    ``RotorSystem.fixed_frame``: M, C and K to rounding (1e-15 of each matrix's largest entry) on a
+    rotor with viscous internal damping, an axial load, a speed-dependent bearing table (between,
+    at and beyond its speeds), a constant bearing and a support, and the band storage is each
+    matrix's entries (the sum K + s C + s^2 M against the sparse sum, at a complex s)."""
+    table = [0.0, 400.0, 900.0]
+    stiffness = [np.array([[1e7, 2e6], [-1e6, 3e7]]) * f for f in (1.0, 1.5, 3.0)]
+    damping = [np.array([[2e3, 1e2], [1e2, 4e3]]) * f for f in (1.0, 0.5, 0.2)]
+    segments = (Segment(0.5, (0.05, 0.08), (0.01, 0.02), replace(STEEL, eta_v=2e-5), 6, axial_load=3e4),
+                Segment(0.4, 0.08, 0.02, STEEL, 4))
+    rotor = Rotor(segments, disks=(Disk(6, 12.0, 0.3, 0.15),),
+                  bearings=(Bearing(1, stiffness, damping, speeds=table),
+                            Bearing(9, [[2e7, 0.0], [0.0, 2e7]], [[1e3, 0.0], [0.0, 1e3]])),
+                  supports=(Support(10, ("v", "w")),), shear=shear)
+    system = assemble(rotor)
+    family = an._PencilFamily(system)
+    for speed in (0.0, 250.0, 400.0, 1200.0):
+        pencil = family.at(speed)
+        for got, expected in zip((pencil.M, pencil.C, pencil.K), system.fixed_frame(speed)):
+            scale = abs(expected).max()
+            assert abs(got - expected).max() <= 1e-15 * scale
+        s = -3.0 + 700.0j
+        band = pencil.complex_bands[0] * s * s + pencil.complex_bands[2] + s * pencil.complex_bands[1]
+        M, C, K = system.fixed_frame(speed)
+        dense = (K + s * C + s * s * M).toarray()
+        lower, upper = pencil.band.lower, pencil.band.upper
+        rows, cols = np.nonzero(np.abs(dense) > 0)
+        assert np.all(np.abs(rows - cols) <= max(lower, upper))
+        np.testing.assert_allclose(band[lower + upper + rows - cols, cols], dense[rows, cols],
+                                   rtol=1e-14, atol=1e-15 * np.abs(dense).max())
+
+
 @pytest.mark.parametrize("fraction", [0.0, 1.0])
 def test_pencil_band_and_sparse_factorisations_agree(monkeypatch, fraction):
     """The banded LAPACK factorisation of K + s C + s^2 M (the default: the node order is
@@ -600,7 +634,7 @@ def test_pencil_band_and_sparse_factorisations_agree(monkeypatch, fraction):
     1e-10 (sparse solver, 400+ free DOFs)."""
     monkeypatch.setattr(an, "BAND_FRACTION", fraction)
     system = assemble(_tapered_bearing_rotor(elements=101))
-    assert an._Pencil(*system.fixed_frame(0.0)).banded == (fraction > 0)
+    assert an._Pencil.of(*system.fixed_frame(0.0)).banded == (fraction > 0)
     sparse = an.modes(system, 700.0, 6, solver="sparse")
     dense = an.modes(system, 700.0, 6, solver="dense")
     np.testing.assert_allclose(sparse.frequency_hz, dense.frequency_hz, rtol=1e-10)

@@ -75,6 +75,7 @@ import math
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -106,6 +107,10 @@ CONTINUATION_STEP = 1e-4
 CONTINUATION_MARGIN = 4
 #: Shift-invert steps ``_Sweep.follow`` may take to follow one root to a nearby speed.
 FOLLOW_STEPS = 6
+#: ... and stops at a step that changes the root by at most this (relative): the steps converge
+#: quadratically, so the root is then at the steps' own noise floor (~1e-11 relative, observed:
+#: further steps move it by that much in no particular direction).
+FOLLOW_TOL = 1e-10
 #: Relative amplitude (|V|^2 + |W|^2 over the largest) of the nodes that vote on the whirl.
 WHIRL_AMPLITUDE = 1e-4
 #: |Im(V conj W)| / (|V|^2 + |W|^2) below which a node's orbit is a straight line (no vote).
@@ -236,9 +241,14 @@ class Static:
 def _assignment(table: np.ndarray) -> np.ndarray:
     """The column assigned to each row (rows <= columns) maximising the total of ``table`` >= 0
     (a MAC table): ``scipy.sparse.csgraph.min_weight_full_bipartite_matching`` on 1 + table,
-    every edge present (a MAC of exactly 0 stays an edge). scipy.sparse.csgraph rather than
+    every edge present (a MAC of exactly 0 stays an edge), unless every row's largest entry is in
+    a column of its own (then that is the optimum: each row has its maximum; the usual case of a
+    sweep, where each mode is closest to itself). scipy.sparse.csgraph rather than
     ``scipy.optimize.linear_sum_assignment`` (the same optimum, tested): importing
     scipy.optimize costs ~0.35 s of a ~2.9 s ``conegen campbell`` command here."""
+    best = np.argmax(table, axis=1)
+    if np.unique(best).size == best.size:  # every row has its own maximum: the optimum
+        return best
     rows, cols = min_weight_full_bipartite_matching(sps.csr_matrix(1.0 + table), maximize=True)
     return cols[np.argsort(rows)]
 
@@ -297,34 +307,32 @@ def _quarter_free(system: RotorSystem) -> sps.csr_matrix | None:
     return N[system.free][:, system.free].tocsr()
 
 
-def _whirl(system: RotorSystem, shape: np.ndarray) -> str:
-    """"forward" | "backward" | "mixed" from the translation orbits (module docstring)."""
-    V = shape[system.dofs.lateral("v")]
-    W = shape[system.dofs.lateral("w")]
+def _whirls(system: RotorSystem, shapes: np.ndarray) -> list[str]:
+    """"forward" | "backward" | "mixed" of each column of ``shapes`` (full shapes), from the
+    translation orbits (module docstring)."""
+    V = shapes[system.dofs.lateral("v")]
+    W = shapes[system.dofs.lateral("w")]
     amplitude = np.abs(V) ** 2 + np.abs(W) ** 2
-    top = amplitude.max(initial=0.0)
-    if top == 0:
-        return "mixed"
+    top = amplitude.max(axis=0, initial=0.0)
     sense = np.imag(V * np.conj(W)) / np.where(amplitude > 0, amplitude, 1.0)
-    voting = (amplitude > WHIRL_AMPLITUDE * top) & (np.abs(sense) > WHIRL_PLANAR)
-    if not voting.any():
-        return "mixed"
-    if np.all(sense[voting] > 0):
-        return "forward"
-    if np.all(sense[voting] < 0):
-        return "backward"
-    return "mixed"
+    voting = (amplitude > WHIRL_AMPLITUDE * top) & (np.abs(sense) > WHIRL_PLANAR) & (top > 0)
+    forward = voting.any(axis=0) & ~np.any(voting & (sense < 0), axis=0)
+    backward = voting.any(axis=0) & ~np.any(voting & (sense > 0), axis=0)
+    return ["forward" if f else "backward" if b else "mixed" for f, b in zip(forward, backward)]
 
 
-def _normalise(system: RotorSystem, shape_full: np.ndarray) -> np.ndarray:
+def _normalise(system: RotorSystem, shapes: np.ndarray) -> np.ndarray:
+    """Full shapes (columns) scaled so that the largest translation is exactly 1."""
     translations = np.concatenate([system.dofs.lateral("v"), system.dofs.lateral("w")])
-    top = translations[np.argmax(np.abs(shape_full[translations]))]
-    pivot = shape_full[top]
-    if pivot == 0:
-        pivot = shape_full[np.argmax(np.abs(shape_full))]
-    shape = shape_full / pivot
-    shape[top] = 1.0  # exactly, not 1 - 1 ulp
-    return shape
+    columns = np.arange(shapes.shape[1])
+    top = translations[np.argmax(np.abs(shapes[translations]), axis=0)]
+    pivot = shapes[top, columns]
+    none = pivot == 0
+    if np.any(none):
+        pivot[none] = shapes[np.argmax(np.abs(shapes[:, none]), axis=0), columns[none]]
+    out = shapes / np.where(pivot == 0, 1.0, pivot)
+    out[top[~none], columns[~none]] = 1.0  # exactly, not 1 - 1 ulp
+    return out
 
 
 def _residual(M, C, K, lam: complex, x: np.ndarray) -> float:
@@ -390,31 +398,106 @@ def _dense_eigvals(M, C, K) -> np.ndarray:
     return sla.eigvals(A, B, overwrite_a=True, check_finite=False)
 
 
+class _Pattern:
+    """The sparsity structure of one matrix on n DOFs: the nonzero entries of the matrices
+    it is the sum of (and ``extra`` positions, e.g. bearing slots), as sorted keys
+    row * n + col and CSR arrays; a matrix with entries there is a data array on it
+    (``data``), so that sums of such matrices are sums of data arrays."""
+
+    def __init__(self, n: int, matrices: Sequence = (),
+                 extra: tuple[np.ndarray, np.ndarray] = (np.zeros(0, int), np.zeros(0, int))):
+        self.n = n
+        coos = [sps.coo_matrix(a) for a in matrices]
+        keys = [c.row[c.data != 0].astype(np.int64) * n + c.col[c.data != 0] for c in coos]
+        self.keys = np.unique(np.concatenate(keys + [np.asarray(extra[0], np.int64) * n + np.asarray(extra[1])]))
+        self.rows, self.cols = np.divmod(self.keys, n)
+        index = np.int32 if self.keys.size < 2**31 else np.int64
+        self.indices = self.cols.astype(index)
+        self.indptr = np.searchsorted(self.rows, np.arange(n + 1)).astype(index)
+
+    def positions(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """Where the entries (rows, cols), all in the pattern, lie in its data arrays."""
+        return np.searchsorted(self.keys, np.asarray(rows, np.int64) * self.n + cols)
+
+    def data(self, matrix) -> np.ndarray:
+        """A matrix (sparse or dense, its nonzero entries in the pattern) as a data array."""
+        coo = sps.coo_matrix(matrix)
+        nonzero = coo.data != 0
+        out = np.zeros(self.keys.size, dtype=np.result_type(coo.dtype, float))
+        np.add.at(out, self.positions(coo.row[nonzero], coo.col[nonzero]), coo.data[nonzero])
+        return out
+
+    def matrix(self, data: np.ndarray) -> sps.csr_matrix:
+        return sps.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+
+
+class _Band:
+    """LAPACK's band storage for the sum of matrices on ``patterns`` (gbtrf layout: entry (i, j)
+    at row lower + upper + i - j, column j; lower extra rows for the fill-in), used when the band
+    (lower + upper + 1 diagonals) is at most BAND_FRACTION of the DOFs; ``index``: each
+    pattern's entries as flat positions in it."""
+
+    def __init__(self, patterns: Sequence[_Pattern]):
+        n = patterns[0].n
+        self.lower = max((int(np.max(p.rows - p.cols, initial=0)) for p in patterns), default=0)
+        self.upper = max((int(np.max(p.cols - p.rows, initial=0)) for p in patterns), default=0)
+        self.banded = self.lower + self.upper + 1 <= BAND_FRACTION * n
+        self.shape = (2 * self.lower + self.upper + 1, n)
+        self.index = tuple((self.lower + self.upper + p.rows - p.cols) * n + p.cols for p in patterns)
+
+
 class _Pencil:
-    """The quadratic pencil P(s) = K + s C + s^2 M of one speed on the free DOFs, and its
-    factorisation at a chosen s: LAPACK's banded LU with partial pivoting (gbtrf / gbtrs)
-    when the DOF order is banded (node by node along a shaft: half-bandwidth 7 condensed,
-    13 nodal; BAND_FRACTION), SuperLU otherwise. The first-order pencil A - s B of the module
-    docstring reduces to it: (A - s B) [z1; z2] = [b1; b2] is
+    """The quadratic pencil P(s) = K + s C + s^2 M of one speed on the free DOFs (each matrix a
+    data array on its ``_Pattern``), and its factorisation at a chosen s: LAPACK's banded LU with
+    partial pivoting (gbtrf / gbtrs) when the DOF order is banded (node by node along a shaft:
+    half-bandwidth 7 condensed, 13 nodal; ``_Band``), SuperLU otherwise. The first-order pencil
+    A - s B of the module docstring reduces to it: (A - s B) [z1; z2] = [b1; b2] is
     P(s) z1 = -b2 - (C + s M) b1, z2 = b1 + s z1 -- n unknowns instead of 2n."""
 
-    def __init__(self, M, C, K):
-        self.M, self.C, self.K = (a if isinstance(a, sps.csr_matrix) else sps.csr_matrix(a) for a in (M, C, K))
-        self.n = n = self.M.shape[0]
-        parts = [a.tocoo() for a in (self.M, self.C, self.K)]
-        self.lower = max(int(np.max(c.row - c.col, initial=0)) for c in parts)
-        self.upper = max(int(np.max(c.col - c.row, initial=0)) for c in parts)
-        self.banded = self.lower + self.upper + 1 <= BAND_FRACTION * n
-        if self.banded:  # LAPACK band storage: row lower + upper + i - j, column j (gbtrf layout)
-            self.bands = np.zeros((3, 2 * self.lower + self.upper + 1, n))
-            for band, c in zip(self.bands, parts):
-                c.sum_duplicates()
-                band[self.lower + self.upper + c.row - c.col, c.col] = c.data
+    def __init__(self, patterns: tuple[_Pattern, _Pattern, _Pattern], data: tuple[np.ndarray, ...], band: _Band,
+                 mass: sps.csr_matrix | None = None):
+        self.patterns, self.data, self.band = patterns, data, band
+        self.n = patterns[0].n
+        self.banded = band.banded
+        if mass is not None:  # M as a matrix already (a sweep's M does not change): the cached ``M``
+            self.__dict__["M"] = mass
+
+    @classmethod
+    def of(cls, M, C, K) -> _Pencil:
+        """The pencil of three matrices (sparse or dense)."""
+        patterns = tuple(_Pattern(M.shape[0], [a]) for a in (M, C, K))
+        return cls(patterns, tuple(p.data(a) for p, a in zip(patterns, (M, C, K))), _Band(patterns))
+
+    @cached_property
+    def M(self) -> sps.csr_matrix:
+        return self.patterns[0].matrix(self.data[0])
+
+    @cached_property
+    def C(self) -> sps.csr_matrix:
+        return self.patterns[1].matrix(self.data[1])
+
+    @cached_property
+    def K(self) -> sps.csr_matrix:
+        return self.patterns[2].matrix(self.data[2])
+
+    @cached_property
+    def bands(self) -> np.ndarray:
+        """M, C and K (stacked) in the band storage of ``_Band``, real."""
+        out = np.zeros((3,) + self.band.shape)
+        for band, index, data in zip(out, self.band.index, self.data):
+            band.reshape(-1)[index] = data
+        return out
+
+    @cached_property
+    def complex_bands(self) -> np.ndarray:
+        """``bands`` as complex numbers (what a complex shift combines: mixed real-complex
+        ufuncs are several times slower)."""
+        return self.bands.astype(complex)
 
     def factor(self, s: complex) -> Callable[[np.ndarray], np.ndarray]:
         """x = P(s)^-1 b (b of shape (n,) or (n, r)); real arithmetic for a real s.
         ``np.linalg.LinAlgError`` when P(s) is exactly singular; a banded solver also carries
-        ``pivot_ratio``, min |u_ii| / max |u_ii| of its LU."""
+        ``pivots``, the diagonal u_ii of its LU (``_pivot_ratio``)."""
         real = complex(s).imag == 0
         s = complex(s).real if real else complex(s)
         if not self.banded:
@@ -426,22 +509,72 @@ class _Pencil:
             if real:
                 return lambda b: (lu.solve(b.real) + 1j * lu.solve(b.imag)) if np.iscomplexobj(b) else lu.solve(b)
             return lambda b: lu.solve(np.asarray(b, dtype=complex))
-        band_m, band_c, band_k = self.bands
-        ab = band_k + s * (band_c + s * band_m)
+        mass, damping, stiffness = self.bands if real else self.complex_bands
+        ab = mass * (s * s)
+        ab += stiffness
+        ab += s * damping
+        lower, upper = self.band.lower, self.band.upper
         trf, trs = (lapack.dgbtrf, lapack.dgbtrs) if real else (lapack.zgbtrf, lapack.zgbtrs)
-        lu, pivots, info = trf(ab, self.lower, self.upper, overwrite_ab=1)
+        lu, pivots, info = trf(ab, lower, upper, overwrite_ab=1)
         if info != 0:
             raise np.linalg.LinAlgError(f"the pencil is singular at s = {s!r}")
-        lower, upper = self.lower, self.upper
 
         def solve(b: np.ndarray) -> np.ndarray:
             if real and np.iscomplexobj(b):
                 return trs(lu, lower, upper, b.real, pivots)[0] + 1j * trs(lu, lower, upper, b.imag, pivots)[0]
             return trs(lu, lower, upper, b, pivots)[0]
-        diagonal = np.abs(lu[lower + upper])
-        # min |u_ii| / max |u_ii|: ~eps when P(s) is singular to working precision (K of a free rotor)
-        solve.pivot_ratio = float(diagonal.min() / diagonal.max()) if diagonal.max() > 0 else 0.0
+        solve.pivots = lu[lower + upper]
         return solve
+
+
+def _pivot_ratio(solve: Callable[[np.ndarray], np.ndarray]) -> float:
+    """min |u_ii| / max |u_ii| of a banded ``_Pencil.factor``'s LU (1 for SuperLU): ~eps when
+    P(s) is singular to working precision (K of a free rotor)."""
+    pivots = getattr(solve, "pivots", None)
+    if pivots is None:
+        return 1.0
+    diagonal = np.abs(pivots)
+    return float(diagonal.min() / diagonal.max()) if diagonal.max() > 0 else 0.0
+
+
+class _PencilFamily:
+    """The fixed-frame pencil of a system without hysteretic damping at any speed, as
+    ``RotorSystem.fixed_frame`` forms it: C = Cb(Omega) + Dv - Omega G,
+    K = KE + KA + Kb(Omega) - Omega KCv, each on one ``_Pattern`` (its parts' nonzeros and the
+    bearing slots) -- per speed a few data-array sums and the bearings' coefficients, what a
+    sweep's every speed and every critical-speed evaluation needs."""
+
+    def __init__(self, system: RotorSystem):
+        parts = system._free_parts
+        n = system.free.size
+        slots = system._bearing_slots
+        rows = np.broadcast_to(slots[:, :, None], (slots.shape[0], 2, 2))
+        cols = np.broadcast_to(slots[:, None, :], (slots.shape[0], 2, 2))
+        self.keep = (rows >= 0) & (cols >= 0)
+        extra = (rows[self.keep], cols[self.keep])
+        self.patterns = (_Pattern(n, [parts["M"]]), _Pattern(n, [parts["Dv"], parts["G"]], extra),
+                         _Pattern(n, [parts["K"], parts["KCv"]], extra))
+        self.band = _Band(self.patterns)
+        mass, damping, stiffness = self.patterns
+        self.mass = mass.data(parts["M"])
+        self.damping, self.gyroscopic = damping.data(parts["Dv"]), damping.data(parts["G"])
+        self.stiffness, self.circulatory = stiffness.data(parts["K"]), stiffness.data(parts["KCv"])
+        self.slots = (damping.positions(*extra), stiffness.positions(*extra))
+        self.bearings = system.rotor.bearings
+
+    def at(self, speed: float) -> _Pencil:
+        damping = self.damping - speed * self.gyroscopic
+        stiffness = self.stiffness - speed * self.circulatory
+        if self.bearings:
+            coefficients = [b.coefficients(speed) for b in self.bearings]
+            for part, data, slots in ((0, stiffness, self.slots[1]), (1, damping, self.slots[0])):
+                values = np.array([c[part] for c in coefficients], dtype=float).reshape(-1, 2, 2)
+                np.add.at(data, slots, values[self.keep])
+        return _Pencil(self.patterns, (self.mass, damping, stiffness), self.band, self.mass_matrix)
+
+    @cached_property
+    def mass_matrix(self) -> sps.csr_matrix:
+        return self.patterns[0].matrix(self.mass)
 
 
 def _null_vectors(M, C, K, lam: np.ndarray) -> np.ndarray:
@@ -472,7 +605,7 @@ def _refine(M, C, K, lam: np.ndarray, X: np.ndarray, pencil: _Pencil | None = No
     becomes ~ |error|^2 / gap. The solve is reduced to the n DOFs (``_Pencil``)."""
     if lam.size == 0:
         return lam, X
-    pencil = pencil if pencil is not None else _Pencil(M, C, K)
+    pencil = pencil if pencil is not None else _Pencil.of(M, C, K)
     with _one_thread():
         return _refine_steps(pencil, lam, X)
 
@@ -481,35 +614,37 @@ def _refine_steps(pencil: _Pencil, lam: np.ndarray, X: np.ndarray) -> tuple[np.n
     lam, X = lam.astype(complex), X.astype(complex)
     # B z0 = [x; s M x] and (A - s B)^-1 of it: P(s) y1 = -(2 s M x + C x), y2 = x + s y1
     rhs = -(2 * lam * (pencil.M @ X) + pencil.C @ X)
-    for j, s in enumerate(lam):
-        x = X[:, j]
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                y1 = pencil.factor(s)(rhs[:, j])
-                y2 = x + s * y1
-        except np.linalg.LinAlgError:  # singular: lambda0 is a root to working precision
-            continue
-        z0 = np.concatenate([x, s * x])
-        y = np.concatenate([y1, y2])
-        mu = np.vdot(z0, y) / np.vdot(z0, z0)
-        if not np.all(np.isfinite(y)) or mu == 0:
-            continue
-        lam[j] = s + 1.0 / mu
-        X[:, j] = y1 / np.linalg.norm(y1)
+    Y = np.zeros_like(X)
+    solved = np.ones(lam.size, dtype=bool)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for j, s in enumerate(lam):
+            try:
+                Y[:, j] = pencil.factor(s)(rhs[:, j])
+            except np.linalg.LinAlgError:  # singular: lambda0 is a root to working precision
+                solved[j] = False
+        # mu = z0^H y / z0^H z0 with z0 = [x; s x], y = [y1; x + s y1]
+        xx = np.sum(np.abs(X) ** 2, axis=0)
+        xy = np.sum(X.conj() * Y, axis=0)
+        square = np.abs(lam) ** 2
+        mu = (xy + lam.conj() * xx + square * xy) / (xx * (1 + square))
+        good = solved & np.all(np.isfinite(Y), axis=0) & np.isfinite(mu) & (mu != 0)
+        lam[good] += 1.0 / mu[good]
+        X[:, good] = Y[:, good] / np.linalg.norm(Y[:, good], axis=0)
     return lam, X
 
 
-def _sparse_eig(M, C, K, count: int, sigma: complex = 0.0) -> tuple[np.ndarray, np.ndarray]:
+def _sparse_eig(M, C, K, count: int, sigma: complex = 0.0, pencil: _Pencil | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
     """``count`` roots nearest sigma and their free-DOF eigenvectors, sparse shift-invert."""
     n = M.shape[0]
-    pencil = _Pencil(M, C, K)
+    pencil = pencil if pencil is not None else _Pencil.of(M, C, K)
     sigma = complex(sigma)
     try:
         solve = pencil.factor(sigma)
     except np.linalg.LinAlgError:
         solve = None
-    if solve is None or (sigma == 0 and getattr(solve, "pivot_ratio", 1.0) < 1e-13):
+    if solve is None or (sigma == 0 and _pivot_ratio(solve) < 1e-13):
         # singular at the shift (a rigid-body root at 0, a free rotor): shift off it
         sigma += 1e-3j * math.sqrt(abs(K.diagonal()).max() / abs(M.diagonal()).max())
         solve = pencil.factor(sigma)
@@ -574,11 +709,22 @@ def _split_pairs(lam: np.ndarray, X: np.ndarray, M, C, K, N) -> np.ndarray:
 
 
 def _make_mode(system: RotorSystem, lam: complex, x_free: np.ndarray) -> Mode:
-    shape = _normalise(system, system.expand(x_free))
-    shape.setflags(write=False)
-    wd = abs(lam.imag)
-    return Mode(complex(lam), wd / (2 * math.pi), -2 * math.pi * lam.real / wd, -lam.real / abs(lam),
-                _whirl(system, shape), shape)
+    return _make_modes(system, np.array([lam]), x_free[:, None])[0]
+
+
+def _make_modes(system: RotorSystem, lam: np.ndarray, X: np.ndarray) -> list[Mode]:
+    """The modes of roots ``lam`` and free-DOF vectors (columns of ``X``): full normalised
+    shapes (read-only), frequency, log decrement, damping ratio, whirl."""
+    shapes = _normalise(system, system.expand(X))
+    whirls = _whirls(system, shapes)
+    modes = []
+    for j, l in enumerate(lam):
+        shape = shapes[:, j].copy()
+        shape.setflags(write=False)
+        wd = abs(l.imag)
+        modes.append(Mode(complex(l), wd / (2 * math.pi), -2 * math.pi * l.real / wd, -l.real / abs(l),
+                          whirls[j], shape))
+    return modes
 
 
 def _matrices(system: RotorSystem, speed: float, frame: str, whirl: float | None = None):
@@ -589,17 +735,20 @@ def _matrices(system: RotorSystem, speed: float, frame: str, whirl: float | None
     raise ValueError(f"frame: expected 'fixed' or 'rotating', got {frame!r}")
 
 
-def _solve(system: RotorSystem, M, C, K, count: int, solver: str, N, sigma: complex = 0.0):
+def _solve(system: RotorSystem, M, C, K, count: int, solver: str, N, sigma: complex = 0.0,
+           pencil: _Pencil | None = None):
     """The ``count`` underdamped roots of smallest |lambda| (the natural frequency; what the
-    shift-invert at sigma = 0 finds first) and their free-DOF vectors, ascending Im lambda."""
+    shift-invert at sigma = 0 finds first) and their free-DOF vectors, ascending Im lambda
+    (``pencil``: the pencil of M, C, K when the caller has it)."""
+    pencil = pencil if pencil is not None else _Pencil.of(M, C, K)
     if solver == "dense":
         lam, X = _dense_eig(M, C, K)
     else:
-        lam, X = _sparse_eig(M, C, K, 2 * count + 10, sigma)
+        lam, X = _sparse_eig(M, C, K, 2 * count + 10, sigma, pencil)
     lam, X = _underdamped(lam, X, M, K)
     nearest = np.sort(np.argsort(np.abs(lam), kind="stable")[:count])  # lowest |lambda|, by Im
     lam, X = lam[nearest], X[:, nearest]
-    lam, X = _refine(M, C, K, lam, X)
+    lam, X = _refine(M, C, K, lam, X, pencil)
     order = np.argsort(lam.imag, kind="stable")
     lam, X = lam[order], X[:, order]
     X = _split_pairs(lam, X, M, C, K, N)
@@ -639,7 +788,7 @@ def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -
     base = _without_hysteretic(system) if system.hysteretic else system
     M, C, K = _matrices(base, speed, frame)
     lam, X = _solve(system, M, C, K, k, chosen, N)
-    result = [_make_mode(system, l, X[:, j]) for j, l in enumerate(lam)]
+    result = _make_modes(system, lam, X)
     if system.hysteretic:
         result = [_hysteretic_mode(system, speed, mode, chosen, frame, N) for mode in result]
         result.sort(key=lambda m: m.frequency_hz)
@@ -714,7 +863,8 @@ class _Sweep:
     carried ones do: such a root had |lambda| >= the largest carried one, a_max, and enters
     the lowest ``count`` (|lambda| <= b_count) only by moving more than a_max - b_count,
     which must exceed twice the largest move of the carried roots (ordered |lambda|).
-    Otherwise the full solve is used at that speed. A sweep over a hysteretic system (the
+    Otherwise the full solve is used at that speed. Each speed's pencil comes from one
+    ``_PencilFamily`` (no sparse arithmetic per speed). A sweep over a hysteretic system (the
     whirl iteration per mode) uses ``modes`` at every speed."""
 
     def __init__(self, system: RotorSystem, count: int):
@@ -722,6 +872,7 @@ class _Sweep:
         self.keep = count + CONTINUATION_MARGIN
         self.solver = "dense" if system.free.size <= DENSE_LIMIT else "sparse"
         self.N = _quarter_free(system)
+        self.family = None if system.hysteretic else _PencilFamily(system)
         self.continued = 0
         self.solved = 0
 
@@ -729,11 +880,11 @@ class _Sweep:
         """The lowest ``count`` modes at ``speed`` (as ``modes`` lists them) and what to carry on."""
         if self.system.hysteretic:
             return modes(self.system, speed, self.count).modes, None
-        M, C, K = self.system.fixed_frame(speed)
-        pencil = _Pencil(M, C, K)
+        pencil = self.family.at(speed)
+        M, C, K = pencil.M, pencil.C, pencil.K
         continued = self._continue(pencil, carried) if carried is not None else None
         if continued is None:
-            found = self._solved(M, C, K)
+            found = self._solved(pencil)
         else:
             self.continued += 1
             found = continued[0]
@@ -741,12 +892,12 @@ class _Sweep:
         order = np.argsort(lam.imag, kind="stable")
         lam, X = lam[order], X[:, order]
         X = _split_pairs(lam, X, M, C, K, self.N)
-        return tuple(_make_mode(self.system, l, X[:, j]) for j, l in enumerate(lam)), found
+        return tuple(_make_modes(self.system, lam, X)), found
 
-    def _solved(self, M, C, K) -> _Carried:
+    def _solved(self, pencil: _Pencil) -> _Carried:
         """The full solve (``modes``'s) of the ``keep`` lowest roots, ascending |lambda|."""
         self.solved += 1
-        lam, X = _solve(self.system, M, C, K, self.keep, self.solver, self.N)
+        lam, X = _solve(self.system, pencil.M, pencil.C, pencil.K, self.keep, self.solver, self.N, pencil=pencil)
         order = np.argsort(np.abs(lam), kind="stable")
         return _Carried(lam[order], X[:, order])
 
@@ -767,10 +918,11 @@ class _Sweep:
         def assign(X: np.ndarray) -> np.ndarray:
             return _assignment(_mac_matrix(free, X))
 
-        M, C, K = self.system.fixed_frame(speed)
-        continued = self._continue(_Pencil(M, C, K), carried, assign) if carried is not None else None
+        pencil = self.family.at(speed)
+        M, C, K = pencil.M, pencil.C, pencil.K
+        continued = self._continue(pencil, carried, assign) if carried is not None else None
         if continued is None:
-            found = self._solved(M, C, K)
+            found = self._solved(pencil)
             assigned = assign(found.vectors[:, :self.count])
             lam, X = found.roots[assigned], found.vectors[:, assigned]
         else:
@@ -779,7 +931,7 @@ class _Sweep:
         order = np.argsort(lam.imag, kind="stable")  # repeated roots: their circular parts
         X = X.copy()
         X[:, order] = _split_pairs(lam[order], X[:, order], M, C, K, self.N)
-        tracked = [_make_mode(self.system, l, X[:, j]) for j, l in enumerate(lam)]
+        tracked = _make_modes(self.system, lam, X)
         macs = np.array([mac(m.shape, previous[:, j]) for j, m in enumerate(tracked)])
         return tracked, macs, found
 
@@ -792,8 +944,7 @@ class _Sweep:
             return np.array([np.argmax(_mac_matrix(free, X)[0])])
 
         if carried is not None and not self.system.hysteretic:
-            M, C, K = self.system.fixed_frame(speed)
-            continued = self._continue(_Pencil(M, C, K), carried, pick)
+            continued = self._continue(self.family.at(speed), carried, pick)
             if continued is not None:
                 self.continued += 1
                 return _make_mode(self.system, continued[1][0], continued[2][:, 0])
@@ -803,15 +954,16 @@ class _Sweep:
     def follow(self, speed: float, root: complex, vector: np.ndarray) -> tuple[complex, np.ndarray] | None:
         """The eigenpair at ``speed`` reached from (``root``, free-DOF ``vector``) of a nearby
         speed by repeated shift-invert steps of ``_refine`` (quadratic convergence: until a
-        step changes the root by <= 1e-13 relative, at most FOLLOW_STEPS), if it ends with a
+        step changes the root by <= FOLLOW_TOL relative, at most FOLLOW_STEPS), if it ends with a
         backward error below CONTINUATION_TOL; else None. Cheap (a few band LUs): what the
         critical-speed search evaluates, its result then checked by ``tracked``."""
-        M, C, K = self.system.fixed_frame(speed)
-        pencil = _Pencil(M, C, K)
+        if self.family is None:  # hysteretic: the whirl iteration per mode (``tracked``)
+            return None
+        pencil = self.family.at(speed)
         lam, X = np.array([complex(root)]), vector[:, None].astype(complex)
         for _ in range(FOLLOW_STEPS):
             new, X = _refine_steps(pencil, lam, X)
-            converged = abs(new[0] - lam[0]) <= 1e-13 * abs(new[0])
+            converged = abs(new[0] - lam[0]) <= FOLLOW_TOL * abs(new[0])
             lam = new
             if converged:
                 break
@@ -933,7 +1085,7 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
                     criticals.append(CriticalSpeed(float(speeds[i + 1]), order, j, float(frequency[i + 1, j]),
                                                    str(whirl[i + 1, j])))
                     continue
-                root, mode = _critical(sweep, speeds[i:i + 2], roots[i, j], shapes[i, j], carried[i], order)
+                root, mode = _critical(sweep, speeds[i:i + 2], roots[i:i + 2, j], shapes[i, j], carried[i], order)
                 criticals.append(CriticalSpeed(float(root), order, j, mode.frequency_hz, mode.whirl))
     criticals.sort(key=lambda c: (c.speed, c.order, c.mode))
     for array in (frequency, log_dec, whirl, macs):
@@ -943,23 +1095,30 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
     return Campbell(speeds, frequency, log_dec, whirl, orders, tuple(criticals), macs)
 
 
-def _critical(sweep: _Sweep, bracket: np.ndarray, root: complex, shape: np.ndarray, carried: _Carried | None,
+def _critical(sweep: _Sweep, bracket: np.ndarray, roots: np.ndarray, shape: np.ndarray, carried: _Carried | None,
               order: float) -> tuple[float, Mode]:
     """The crossing of order * Omega by a tracked mode inside ``bracket`` (its two samples), the
-    mode known at the left sample (``root``, ``shape``, what was ``carried`` there): ``_root`` on
-    |Im lambda(Omega)| - order Omega with lambda followed from the left sample, each evaluation
-    from the one before (``_Sweep.follow``),
-    the root then checked by the shape-tracked mode (``_Sweep.tracked``, Rayleigh-Ritz on the left
-    sample's modes): when following fails or lands on another root (1e-9 relative), the search is
-    repeated on the tracked mode itself."""
+    mode's ``roots`` at both samples and its ``shape`` and what was ``carried`` at the left one:
+    ``_root`` on |Im lambda(Omega)| - order Omega with lambda followed (``_Sweep.follow``) from
+    the vector of the evaluation before and the root predicted linearly in Omega from the two
+    known roots nearest (the samples', then the evaluations'), the root then checked by the
+    shape-tracked mode (``_Sweep.tracked``, Rayleigh-Ritz on the left sample's modes): when
+    following fails or lands on another root (1e-9 relative), the search is repeated on the
+    tracked mode itself."""
     low, high = float(bracket[0]), float(bracket[1])
-    latest = [complex(root), shape[sweep.system.free]]  # each evaluation starts from the one before
+    known = [(low, complex(roots[0])), (high, complex(roots[1]))]
+    latest = [complex(roots[0]), shape[sweep.system.free]]  # each evaluation starts from the one before
+
+    def predicted(speed: float) -> complex:
+        (a, la), (b, lb) = sorted(known, key=lambda point: abs(point[0] - speed))[:2]
+        return la + (lb - la) * (speed - a) / (b - a) if a != b else la
 
     def followed(speed: float) -> float:
-        found = sweep.follow(speed, *latest)
+        found = sweep.follow(speed, predicted(speed), latest[1])
         if found is None:
             raise _FollowFailed
         latest[:] = found
+        known.append((speed, found[0]))
         return abs(found[0].imag) - order * speed
 
     def tracked(speed: float) -> float:
