@@ -168,9 +168,12 @@ def bench_campbell(repeats: int, ross_repeats: int, n_elements=100, n_speeds=50,
         subprocess.run(command, check=True, capture_output=True, env=env)  # warm the file cache
         progress(f"ROSS {t_ross:.3g} s; conegen CLI ...")
         t_cli, _ = median_time(lambda: subprocess.run(command, check=True, capture_output=True, env=env), repeats)
+        # what any such command pays before conegen: Python with NumPy and SciPy (sparse, linalg)
+        floor = [sys.executable, "-c", "import numpy, scipy.sparse, scipy.linalg"]
+        t_imports, _ = median_time(lambda: subprocess.run(floor, check=True, capture_output=True, env=env), repeats)
     return dict(n_elements=n_elements, n_speeds=n_speeds, n_modes=n_modes, t_conegen=t_conegen, t_ross=t_ross,
                 t_orders=t_orders,
-                t_cli=t_cli, worst=worst, compared=compared, repeats=repeats, ross_repeats=ross_repeats)
+                t_cli=t_cli, t_imports=t_imports, worst=worst, compared=compared, repeats=repeats, ross_repeats=ross_repeats)
 
 
 # --------------------------------------------------------------------------- (ii)
@@ -283,11 +286,13 @@ def markdown(camp, scaling, build) -> str:
         solvers = sorted({r["solver"] for r in rows})
         out += [f"Notes. (i) conegen's `analysis.campbell` costs {per_c * 1e3:.0f} ms per speed (continuation: "
                 "Rayleigh-Ritz on the previous speed's k + 4 + margin modes, then one banded-LU shift-invert "
-                "refinement per tracked root; the dense Ritz eigenvalues and the band LUs dominate a profile; "
-                "the order-1 critical-speed search, each root followed by shift-invert steps, adds "
-                f"{camp['t_orders'] / camp['t_conegen']:.1f}x), "
-                f"ROSS {per_r:.2f} s per speed (a dense state matrix of 2 x 6 DOFs per node built with `la.solve` "
-                "at every speed). The command adds process start and the critical-speed search. (ii) "
+                "refinement per tracked root; the band LUs, the dense Ritz eigenvalues and their null vectors "
+                "dominate a profile; with the order-1 critical-speed search, each root followed by shift-invert "
+                f"steps from a linear prediction, the call takes {camp['t_orders'] / camp['t_conegen']:.2f}x as "
+                f"long), ROSS {per_r:.2f} s per speed (a dense state matrix of 2 x 6 DOFs per node built with "
+                "`la.solve` at every speed). The command adds process start (Python with NumPy and SciPy "
+                f"imported alone takes {fmt_time(camp['t_imports'])}; the package byte-compiled, as `make bench` "
+                "and a regular pip install leave it) and the critical-speed search. (ii) "
                 f"`solver=\"auto\"` chose {', '.join(solvers)} (``analysis.DENSE_LIMIT`` = {analysis.DENSE_LIMIT} "
                 "free DOFs). (iii) ROSS's `Rotor.__init__` (pandas tables, per-element DOF maps) dominates its "
                 "build.", ""]

@@ -658,8 +658,10 @@ def test_root_finder_equals_brentq(f, low, high):
 def test_assignment_equals_linear_sum_assignment():
     """``analysis._assignment`` (scipy.sparse.csgraph matching on 1 + MAC) reaches the optimum of
     ``scipy.optimize.linear_sum_assignment`` on 300 seeded random MAC-like tables (rows <= columns,
-    30 % exact zeros), and assigns distinct columns."""
+    30 % exact zeros), and assigns distinct columns; both of its paths are taken (each row's
+    maximum in a column of its own, and the matching)."""
     rng = np.random.default_rng(20261216)
+    paths = set()
     for _ in range(300):
         rows, cols = rng.integers(1, 12), 0
         cols = rows + rng.integers(0, 5)
@@ -669,3 +671,5 @@ def test_assignment_equals_linear_sum_assignment():
         r, c = scipy.optimize.linear_sum_assignment(-table)
         assert len(set(assigned)) == rows
         assert table[np.arange(rows), assigned].sum() == pytest.approx(table[r, c].sum(), rel=1e-12, abs=1e-12)
+        paths.add(len(set(np.argmax(table, axis=1))) == rows)
+    assert paths == {True, False}

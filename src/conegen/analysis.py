@@ -510,9 +510,9 @@ class _Pencil:
                 return lambda b: (lu.solve(b.real) + 1j * lu.solve(b.imag)) if np.iscomplexobj(b) else lu.solve(b)
             return lambda b: lu.solve(np.asarray(b, dtype=complex))
         mass, damping, stiffness = self.bands if real else self.complex_bands
-        ab = mass * (s * s)
+        ab = np.multiply(mass, s * s)
         ab += stiffness
-        ab += s * damping
+        ab += np.multiply(damping, s, out=np.empty_like(ab))
         lower, upper = self.band.lower, self.band.upper
         trf, trs = (lapack.dgbtrf, lapack.dgbtrs) if real else (lapack.zgbtrf, lapack.zgbtrs)
         lu, pivots, info = trf(ab, lower, upper, overwrite_ab=1)
@@ -584,7 +584,7 @@ def _null_vectors(M, C, K, lam: np.ndarray) -> np.ndarray:
     unit norm."""
     n = M.shape[0]
     s = lam[:, None, None]
-    Q = s * s * M + s * C + K
+    Q = s * (s * M.astype(complex) + C) + K
     starts = np.cos(np.outer(np.arange(1, lam.size + 1), np.arange(n)) + 0.5)[:, :, None]
     try:
         with np.errstate(all="ignore"):
@@ -610,10 +610,13 @@ def _refine(M, C, K, lam: np.ndarray, X: np.ndarray, pencil: _Pencil | None = No
         return _refine_steps(pencil, lam, X)
 
 
-def _refine_steps(pencil: _Pencil, lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _refine_steps(pencil: _Pencil, lam: np.ndarray, X: np.ndarray,
+                  products: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """``_refine`` on a pencil (``products``: M X and C X when the caller has them)."""
     lam, X = lam.astype(complex), X.astype(complex)
+    MX, CX = products if products is not None else (pencil.M @ X, pencil.C @ X)
     # B z0 = [x; s M x] and (A - s B)^-1 of it: P(s) y1 = -(2 s M x + C x), y2 = x + s y1
-    rhs = -(2 * lam * (pencil.M @ X) + pencil.C @ X)
+    rhs = -(2 * lam * MX + CX)
     Y = np.zeros_like(X)
     solved = np.ones(lam.size, dtype=bool)
     with warnings.catch_warnings():
@@ -981,7 +984,8 @@ class _Sweep:
         Q, R, _ = sla.qr(basis, mode="economic", pivoting=True, check_finite=False)
         diagonal = np.abs(np.diag(R))
         W = Q[:, diagonal > 1e-10 * diagonal[0]]  # an orthonormal basis of the span (at rest: real modes)
-        Mr, Cr, Kr = (W.T @ (a @ W) for a in (pencil.M, pencil.C, pencil.K))
+        MW, CW, KW = (a @ W for a in (pencil.M, pencil.C, pencil.K))
+        Mr, Cr, Kr = W.T @ MW, W.T @ CW, W.T @ KW
         try:
             lam = _dense_eigvals(Mr, Cr, Kr)
         except (np.linalg.LinAlgError, ValueError):
@@ -990,7 +994,8 @@ class _Sweep:
         if lam.size < min(self.keep, carried.roots.size):
             return None
         lam = lam[np.argsort(np.abs(lam), kind="stable")[:self.keep]]
-        X = W @ _null_vectors(Mr, Cr, Kr, lam)
+        Z = _null_vectors(Mr, Cr, Kr, lam)
+        X = W @ Z
         before, after = np.abs(carried.roots), np.abs(lam)
         common = min(before.size, after.size)
         drift = float(np.max(np.abs(after[:common] - before[:common])))
@@ -999,7 +1004,7 @@ class _Sweep:
         chosen = (np.arange(min(self.count, lam.size)) if choose is None
                   else np.asarray(choose(X[:, :self.count]), dtype=int))
         ritz = lam[chosen]
-        refined, vectors = _refine_steps(pencil, ritz, X[:, chosen])
+        refined, vectors = _refine_steps(pencil, ritz, X[:, chosen], (MW @ Z[:, chosen], CW @ Z[:, chosen]))
         if np.any(np.abs(refined - ritz) > CONTINUATION_STEP * np.abs(refined)):
             return None
         if np.max(_residuals(pencil.M, pencil.C, pencil.K, refined, vectors)) > CONTINUATION_TOL:
