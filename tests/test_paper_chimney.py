@@ -191,7 +191,7 @@ def test_substitute_data_labelled():
 
 # Measured relative errors (conegen - reference) / reference, modes 1 / 5 / 10:
 #   nodal      5: 1.91e-5 6.69e-2 8.38e-1   10: 1.34e-6 2.80e-3 1.22e-1   20: 8.61e-8 1.69e-4 4.12e-3
-#              40: 5.42e-9 1.05e-5 2.16e-4  80: 5.0e-10 6.56e-7 1.29e-5
+#              40: 5.42e-9 1.05e-5 2.16e-4  80: 5.0e-10 (3.2e-10 elsewhere: the floor) 6.56e-7 1.29e-5
 #   condensed  5: 1.28e-4 6.13e-2 9.99e-1   10: 2.88e-5 2.26e-2 1.18e-1   20: 6.97e-6 5.63e-3 5.15e-2
 #              40: 1.73e-6 1.40e-3 1.30e-2  80: 4.31e-7 3.50e-4 3.26e-3
 # Pinned at 20 and 80 elements: the measured value x 1.1 (above) and / 1.1 (below) -- the
@@ -203,14 +203,18 @@ PINNED = {"nodal": {20: (8.61e-8, 1.690e-4, 4.120e-3), 80: (5.0e-10, 6.558e-7, 1
 
 @pytest.mark.parametrize("shear", ch.SHEAR_FORMS)
 def test_errors_pinned(study, shear):
-    """Errors of modes 1, 5, 10 at 20 and 80 elements within 10 % of the measured ones (above);
-    mode 1 nodal at 80 elements (5.0e-10) is at the floating-point floor of the assembled
-    pencil and gets 50 %."""
+    """Errors of modes 1, 5, 10 at 20 and 80 elements within 10 % of the measured ones (above),
+    except mode 1 nodal at 80 elements: its fourth-order value (8.61e-8 / 4^4 = 3.4e-10) is below
+    the floating-point floor of the assembled pencil (6.5e-10, module docstring), so it is only
+    bounded, by the two together: below 1e-9 (measured 5.0e-10 and 3.2e-10 on two machines)."""
     errors = study.relative_error[shear]
     for n, expected in PINNED[shear].items():
         row = errors[study.elements.index(n), [0, 4, 9]]
-        slack = np.array([1.5 if (shear, n) == ("nodal", 80) else 1.1, 1.1, 1.1])
-        assert np.all((row < np.array(expected) * slack) & (row > np.array(expected) / slack)), (n, row)
+        expected = np.array(expected)
+        within = (row < expected * 1.1) & (row > expected / 1.1)
+        if (shear, n) == ("nodal", 80):
+            within[0] = row[0] < 1e-9
+        assert np.all(within), (n, row)
 
 
 def test_nodal_fourth_order(study):
@@ -242,7 +246,7 @@ def test_upper_bounds_decreasing(study, shear):
     """Both forms are conforming Ritz approximations of the Timoshenko functional (A, I integrated
     exactly; w, theta continuous; the condensed shear coordinates a subspace per element), so every
     frequency lies above the reference: error > -1e-9 (the noise floor, 6.5e-10 measured;
-    smallest error 5.0e-10). Errors fall monotonically with the element count for all ten modes
+    smallest error 3.2e-10 to 5.0e-10 by machine). Errors fall monotonically with the element count for all ten modes
     (measured; not guaranteed, the element spaces are not nested -- the shape functions depend
     on each element's section)."""
     errors = study.relative_error[shear]
