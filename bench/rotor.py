@@ -138,7 +138,7 @@ def bench_campbell(repeats: int, ross_repeats: int, n_elements=100, n_speeds=50,
     system = assemble(rotor)
     # like for like: ROSS's run_campbell searches no critical speeds -> orders=()
     t_conegen, result = median_time(lambda: analysis.campbell(system, speeds, k=n_modes, orders=()), repeats)
-    t_orders, _ = median_time(lambda: analysis.campbell(system, speeds, k=n_modes), 1)
+    t_orders, _ = median_time(lambda: analysis.campbell(system, speeds, k=n_modes), repeats)
     progress(f"conegen campbell {t_conegen:.3g} s; ROSS run_campbell ...")
     # ROSS caches run_campbell per Rotor object (a repeat on the same object takes ~0.02 s) and its
     # first call in a process carries a one-time set-up (~16 s here): warm it up on a separate rotor
@@ -251,7 +251,7 @@ def markdown(camp, scaling, build) -> str:
                 "|---|---:|---:|---|",
                 f"| conegen `analysis.campbell(..., orders=())` (in process, median of {camp['repeats']}) | "
                 f"{fmt_time(camp['t_conegen'])} | {r1:.0f}× | >= 50×: **{'MET' if r1 >= 50 else 'NOT MET'}** |",
-                f"| conegen `analysis.campbell` with the order-1 critical-speed search, 1 run | "
+                f"| conegen `analysis.campbell` with the order-1 critical-speed search (median of {camp['repeats']}) | "
                 f"{fmt_time(camp['t_orders'])} | {camp['t_ross'] / camp['t_orders']:.0f}× | |",
                 f"| `conegen campbell MODEL.toml` (subprocess, process start and the critical-speed search included, "
                 f"median of {camp['repeats']}) | "
@@ -292,7 +292,10 @@ def markdown(camp, scaling, build) -> str:
                 f"long), ROSS {per_r:.2f} s per speed (a dense state matrix of 2 x 6 DOFs per node built with "
                 "`la.solve` at every speed). The command adds process start (Python with NumPy and SciPy "
                 f"imported alone takes {fmt_time(camp['t_imports'])}; the package byte-compiled, as `make bench` "
-                "and a regular pip install leave it) and the critical-speed search. (ii) "
+                "and a regular pip install leave it) and the critical-speed search: "
+                f"{fmt_time(camp['t_cli'] - camp['t_imports'])} beyond that floor. At 30x the whole command would "
+                f"have {fmt_time(camp['t_ross'] / 30)}, {100 * camp['t_imports'] / (camp['t_ross'] / 30):.0f} % of "
+                "it taken by the floor. (ii) "
                 f"`solver=\"auto\"` chose {', '.join(solvers)} (``analysis.DENSE_LIMIT`` = {analysis.DENSE_LIMIT} "
                 "free DOFs). (iii) ROSS's `Rotor.__init__` (pandas tables, per-element DOF maps) dominates its "
                 "build.", ""]

@@ -24,18 +24,12 @@ import numpy as np
 from . import __version__
 from .backend import BackendUnavailable
 from .element import Cone, Material, element_matrices
+from .files import write_atomic
 from .plots import PlotUnavailable
 
 
 class UsageError(Exception):
     """A bad command-line value; the message names the field."""
-
-
-def _write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
 
 
 def _audit(args: argparse.Namespace) -> int:
@@ -44,9 +38,9 @@ def _audit(args: argparse.Namespace) -> int:
 
     report = run_audit(with_layouts=not args.no_layouts)
     if args.markdown:
-        _write(args.markdown, audit_markdown(report))
+        write_atomic(args.markdown, audit_markdown(report))
     if args.json_out:
-        _write(args.json_out, json.dumps(report, indent=1, sort_keys=True) + "\n")
+        write_atomic(args.json_out, json.dumps(report, indent=1, sort_keys=True) + "\n")
     if args.json:
         print(json.dumps(report, indent=1, sort_keys=True))
     else:
@@ -70,7 +64,7 @@ def _report(args: argparse.Namespace) -> int:
     from .report import audit_markdown
 
     results = report.write(args.out, cache=args.cache, recompute=args.recompute)
-    _write(args.out / "audit.md", audit_markdown(results["audit"]))
+    write_atomic(args.out / "audit.md", audit_markdown(results["audit"]))
     print(f"wrote {args.out}: report.md, report.html, results.json, audit.md and the figures")
     return 1 if results["audit"]["summary"]["mismatch"] else 0
 

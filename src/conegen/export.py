@@ -19,7 +19,8 @@ Formats: ``npz`` (one ``scipy.sparse.save_npz`` file per matrix, ``M.npz``, ...,
 read with ``scipy.sparse.load_npz``) or ``mtx`` (MatrixMarket, ``scipy.io.mmwrite``,
 ``M.mtx``, ...). Always written: ``dofs.csv`` (``index,node,dof,side``: the DOF table,
 ``side`` is left/right/both for the shear coordinates of ``"nodal"`` shear, empty
-otherwise) and ``free.csv`` (``index``: the DOFs not held by a support).
+otherwise) and ``free.csv`` (``index``: the DOFs not held by a support). Each file is
+written atomically (``conegen.files``).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from pathlib import Path
 import scipy.io
 import scipy.sparse as sps
 
+from .files import atomic_path
 from .system import RotorSystem
 
 __all__ = ["FORMATS", "export_matrices", "system_matrices"]
@@ -57,20 +59,21 @@ def export_matrices(system: RotorSystem, path: str | Path, format: str = "npz") 
     written = []
     for name, matrix in system_matrices(system).items():
         target = directory / f"{name}.{format}"
-        if format == "npz":
-            sps.save_npz(target, matrix, compressed=True)
-        else:
-            scipy.io.mmwrite(target, matrix, comment=f"conegen {name} of {system.rotor.name}", field="real")
+        with atomic_path(target) as tmp:
+            if format == "npz":
+                sps.save_npz(tmp, matrix, compressed=True)
+            else:
+                scipy.io.mmwrite(tmp, matrix, comment=f"conegen {name} of {system.rotor.name}", field="real")
         written.append(target)
-    dofs = directory / "dofs.csv"
-    with dofs.open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["index", "node", "dof", "side"])
-        for row in system.dofs.rows():
-            writer.writerow([row["index"], row["node"], row["dof"], row["side"]])
-    free = directory / "free.csv"
-    with free.open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["index"])
-        writer.writerows([int(i)] for i in system.free)
+    dofs, free = directory / "dofs.csv", directory / "free.csv"
+    _write_csv(dofs, ["index", "node", "dof", "side"],
+               ([row["index"], row["node"], row["dof"], row["side"]] for row in system.dofs.rows()))
+    _write_csv(free, ["index"], ([int(i)] for i in system.free))
     return [*written, dofs, free]
+
+
+def _write_csv(path: Path, header: list[str], rows) -> None:
+    with atomic_path(path) as tmp, tmp.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        writer.writerows(rows)

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .files import atomic_path
+
 __all__ = ["PlotUnavailable", "available", "plot_campbell", "plot_mode_shape", "plot_stability", "plot_unbalance_response"]
 
 RPM = 2.0 * math.pi / 60.0
@@ -47,12 +49,12 @@ def new_figure(**kwargs):
 
 
 def save_png(figure, path) -> Path:
-    """Write ``figure`` as a PNG (120 dpi) at ``path`` (a .png name; folders made)."""
+    """Write ``figure`` as a PNG (120 dpi) at ``path`` (a .png name; folders made; atomically)."""
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise ValueError(f"{path}: plots are written as PNG (a .png file name)")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, format="png", dpi=120)
+    with atomic_path(path) as tmp:
+        figure.savefig(tmp, format="png", dpi=120)
     return path
 
 

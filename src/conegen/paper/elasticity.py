@@ -83,7 +83,7 @@ from threadpoolctl import threadpool_limits
 from ..element import Cone, Material, element_matrices
 from ..model import hollow_circle_shear_factor
 from ..plots import new_figure, save_png
-from . import write_atomic
+from ..files import write_atomic
 
 __all__ = ["ANGLES_DEG", "DEFAULT_CACHE", "DEFAULT_LENGTH", "NU", "SOLVER_VERSION", "AngleConvergence",
            "ConeGeometry", "E", "ElasticityComparison", "LevelResult", "MeshSpec", "cache_key", "conclusions",

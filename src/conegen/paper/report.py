@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import chimney, elasticity, stepped, write_atomic
+from ..files import write_atomic
+from . import chimney, elasticity, stepped
 
 #: Lengths (m) of the cones of Examples 2 and 3 (the paper does not give its length).
 STEPPED_LENGTHS = stepped.LENGTHS
