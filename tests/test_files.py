@@ -19,6 +19,10 @@ def test_write_atomic_text_and_bytes(tmp_path):
     assert target.read_bytes() == "π\n".encode("utf-8")
     files.write_atomic(target, b"\x00\x01")
     assert target.read_bytes() == b"\x00\x01"
+    plain = tmp_path / "plain"
+    plain.write_bytes(b"")
+    assert target.stat().st_mode == plain.stat().st_mode  # the usual permissions (umask), not 0600
+    plain.unlink()
     assert sorted(p.name for p in target.parent.iterdir()) == ["out.json"]
 
 
@@ -81,3 +85,16 @@ def test_save_png_interrupted_leaves_previous_file(tmp_path):
         save_png(Interrupted(), target)
     assert target.read_bytes() == b"\x89PNG whole"
     assert [p.name for p in tmp_path.iterdir()] == ["campbell.png"]
+
+
+def test_concurrent_writers_of_one_target(tmp_path):
+    """Threads writing the same file each use their own temporary: the result is one whole
+    version, no temporaries left."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    target = tmp_path / "shared.txt"
+    versions = [f"version {i}\n" * 2000 for i in range(8)]
+    with ThreadPoolExecutor(4) as pool:
+        list(pool.map(lambda text: files.write_atomic(target, text), versions))
+    assert target.read_text() in versions
+    assert [p.name for p in tmp_path.iterdir()] == ["shared.txt"]

@@ -6,6 +6,7 @@ partial one."""
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -16,11 +17,12 @@ __all__ = ["atomic_path", "write_atomic"]
 @contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """A temporary path beside ``path`` (folders made) for a writer to fill; renamed over
-    ``path`` when the block ends normally, removed when it raises. The temporary name keeps
-    the suffix (writers such as ``scipy.sparse.save_npz`` append theirs otherwise)."""
+    ``path`` when the block ends normally, removed when it raises. The temporary name is the
+    process's and the thread's own and keeps the suffix (writers such as
+    ``scipy.sparse.save_npz`` append theirs otherwise); the file gets the usual permissions."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}-{threading.get_ident()}.tmp{path.suffix}")
     try:
         yield tmp
         tmp.replace(path)
