@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +11,7 @@ import scipy.sparse as sps
 
 from conegen import export, files
 from conegen.model_file import load_rotor
+from conegen.plots import save_png
 from conegen.system import assemble
 
 
@@ -67,8 +69,6 @@ def test_export_interrupted_leaves_previous_files(tmp_path, monkeypatch):
 
 
 def test_save_png_interrupted_leaves_previous_file(tmp_path):
-    from conegen.plots import save_png
-
     class Interrupted:
         def savefig(self, path, format, dpi):
             Path(path).write_bytes(b"\x89PNG partial")
@@ -90,8 +90,6 @@ def test_save_png_interrupted_leaves_previous_file(tmp_path):
 def test_concurrent_writers_of_one_target(tmp_path):
     """Threads writing the same file each use their own temporary: the result is one whole
     version, no temporaries left."""
-    from concurrent.futures import ThreadPoolExecutor
-
     target = tmp_path / "shared.txt"
     versions = [f"version {i}\n" * 2000 for i in range(8)]
     with ThreadPoolExecutor(4) as pool:

@@ -197,8 +197,10 @@ def test_substitute_data_labelled():
 # Pinned at 20 and 80 elements: the measured value x 1.1 (above) and / 1.1 (below) -- the
 # computation is deterministic, 10 % keeps BLAS/LAPACK differences from failing it while a
 # change of the element or the reference by a tenth of an error shows.
-PINNED = {"nodal": {20: (8.61e-8, 1.690e-4, 4.120e-3), 80: (5.0e-10, 6.558e-7, 1.290e-5)},
+# An entry below the pencil's floating-point floor (nan) is only bounded: below BELOW_FLOOR.
+PINNED = {"nodal": {20: (8.61e-8, 1.690e-4, 4.120e-3), 80: (np.nan, 6.558e-7, 1.290e-5)},
           "condensed": {20: (6.975e-6, 5.634e-3, 5.147e-2), 80: (4.312e-7, 3.503e-4, 3.259e-3)}}
+BELOW_FLOOR = 1e-9
 
 
 @pytest.mark.parametrize("shear", ch.SHEAR_FORMS)
@@ -206,14 +208,12 @@ def test_errors_pinned(study, shear):
     """Errors of modes 1, 5, 10 at 20 and 80 elements within 10 % of the measured ones (above),
     except mode 1 nodal at 80 elements: its fourth-order value (8.61e-8 / 4^4 = 3.4e-10) is below
     the floating-point floor of the assembled pencil (6.5e-10, module docstring), so it is only
-    bounded, by the two together: below 1e-9 (measured 5.0e-10 and 3.2e-10 on two machines)."""
+    bounded, by the two together: below BELOW_FLOOR (measured 5.0e-10 and 3.2e-10 on two machines)."""
     errors = study.relative_error[shear]
     for n, expected in PINNED[shear].items():
         row = errors[study.elements.index(n), [0, 4, 9]]
         expected = np.array(expected)
-        within = (row < expected * 1.1) & (row > expected / 1.1)
-        if (shear, n) == ("nodal", 80):
-            within[0] = row[0] < 1e-9
+        within = np.where(np.isnan(expected), row < BELOW_FLOOR, (row < expected * 1.1) & (row > expected / 1.1))
         assert np.all(within), (n, row)
 
 
@@ -246,9 +246,9 @@ def test_upper_bounds_decreasing(study, shear):
     """Both forms are conforming Ritz approximations of the Timoshenko functional (A, I integrated
     exactly; w, theta continuous; the condensed shear coordinates a subspace per element), so every
     frequency lies above the reference: error > -1e-9 (the noise floor, 6.5e-10 measured;
-    smallest error 3.2e-10 to 5.0e-10 by machine). Errors fall monotonically with the element count for all ten modes
-    (measured; not guaranteed, the element spaces are not nested -- the shape functions depend
-    on each element's section)."""
+    smallest error 3.2e-10 to 5.0e-10 by machine). Errors fall monotonically with the element
+    count for all ten modes (measured; not guaranteed, the element spaces are not nested -- the
+    shape functions depend on each element's section)."""
     errors = study.relative_error[shear]
     assert np.all(errors > -1e-9), errors.min()
     assert np.all(np.diff(errors, axis=0) < 0), errors
