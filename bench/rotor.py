@@ -5,7 +5,9 @@
       ROSS 2.3 ``run_campbell`` on the same model (``conegen.ross.to_ross_rotor``; the
       same frequencies: max relative difference of the lateral modes ROSS returns), and
       the whole ``conegen campbell MODEL.toml`` command (subprocess, process start
-      included) against ROSS's call alone.
+      included) against ROSS's call alone; and the time the command's computation spends
+      inside compiled linear algebra (``linear_algebra_time``), which with the import floor
+      bounds the command from below for this algorithm.
 (ii)  One modal analysis (lowest 10 modes) as the model grows, 100 .. 10000 elements:
       time, tracemalloc peak (a separate run), the solver chosen, the fitted exponent.
 (iii) Building a 50-element model: conegen Rotor + assemble against ross.Rotor from
@@ -29,7 +31,9 @@ import sys
 import tempfile
 import time
 import tracemalloc
+from collections import Counter
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 
@@ -128,6 +132,58 @@ def lateral_ross_frequencies(rotor_ross, modal) -> np.ndarray:
 
 # --------------------------------------------------------------------------- (i)
 
+# what ``conegen.analysis`` calls of compiled dense and banded linear algebra (LAPACK through
+# SciPy and NumPy): banded LU and solves, the Ritz problems' eigenvalues, QR, Cholesky, the
+# batched null-vector solves (ARPACK's own iteration at the first speed is left out: the bound
+# is on the low side)
+TIMED_LAPACK = ("dgbtrf", "dgbtrs", "zgbtrf", "zgbtrs")
+TIMED_SCIPY = ("cho_factor", "cho_solve", "eig", "eigvals", "null_space", "qr")
+
+
+def _timed(name: str, fn, spent: Counter, calls: Counter):
+    """``fn`` adding its wall time and one call to ``spent[name]`` and ``calls[name]``."""
+    def timed(*args, **kwargs):
+        start = time.perf_counter()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            spent[name] += time.perf_counter() - start
+            calls[name] += 1
+    return timed
+
+
+class _TimedModule:
+    """A module whose ``names`` are ``_timed``."""
+
+    def __init__(self, module, names, spent: Counter, calls: Counter):
+        self._module, self._names, self._spent, self._calls = module, names, spent, calls
+
+    def __getattr__(self, name):
+        value = getattr(self._module, name)
+        return _timed(name, value, self._spent, self._calls) if name in self._names else value
+
+
+def linear_algebra_time(system, speeds, n_modes: int, repeats: int) -> tuple[float, Counter]:
+    """Median wall time spent inside compiled linear algebra during ``analysis.campbell`` with
+    the order-1 critical-speed search (the command's computation), and the calls of one run.
+    Fails if the banded LU or the Ritz eigenvalues are not seen (the wrapped names no longer
+    what ``conegen.analysis`` calls)."""
+    import scipy.linalg as sla
+    from scipy.linalg import lapack
+
+    totals, calls = [], Counter()
+    for _ in range(repeats):
+        spent, calls = Counter(), Counter()
+        with (mock.patch.object(analysis, "lapack", _TimedModule(lapack, TIMED_LAPACK, spent, calls)),
+              mock.patch.object(analysis, "sla", _TimedModule(sla, TIMED_SCIPY, spent, calls)),
+              mock.patch.object(np.linalg, "solve", _timed("np.linalg.solve", np.linalg.solve, spent, calls))):
+            analysis.campbell(system, speeds, k=n_modes)
+        totals.append(sum(spent.values()))
+    if not (calls["zgbtrf"] and calls["eigvals"]):
+        raise RuntimeError(f"linear_algebra_time: the banded LU or the Ritz eigenvalues not seen ({dict(calls)})")
+    return float(np.median(totals)), calls
+
+
 def bench_campbell(repeats: int, ross_repeats: int, n_elements=100, n_speeds=50, n_modes=10):
     import ross  # noqa: F401
     from conegen.ross import to_ross_rotor
@@ -139,6 +195,7 @@ def bench_campbell(repeats: int, ross_repeats: int, n_elements=100, n_speeds=50,
     # like for like: ROSS's run_campbell searches no critical speeds -> orders=()
     t_conegen, result = median_time(lambda: analysis.campbell(system, speeds, k=n_modes, orders=()), repeats)
     t_orders, _ = median_time(lambda: analysis.campbell(system, speeds, k=n_modes), repeats)
+    t_linalg, linalg_calls = linear_algebra_time(system, speeds, n_modes, repeats)
     progress(f"conegen campbell {t_conegen:.3g} s; ROSS run_campbell ...")
     # ROSS caches run_campbell per Rotor object (a repeat on the same object takes ~0.02 s) and its
     # first call in a process carries a one-time set-up (~16 s here): warm it up on a separate rotor
@@ -172,7 +229,7 @@ def bench_campbell(repeats: int, ross_repeats: int, n_elements=100, n_speeds=50,
         floor = [sys.executable, "-c", "import numpy, scipy.sparse, scipy.linalg"]
         t_imports, _ = median_time(lambda: subprocess.run(floor, check=True, capture_output=True, env=env), repeats)
     return dict(n_elements=n_elements, n_speeds=n_speeds, n_modes=n_modes, t_conegen=t_conegen, t_ross=t_ross,
-                t_orders=t_orders,
+                t_orders=t_orders, t_linalg=t_linalg, linalg_calls=linalg_calls,
                 t_cli=t_cli, t_imports=t_imports, worst=worst, compared=compared, repeats=repeats, ross_repeats=ross_repeats)
 
 
@@ -295,11 +352,21 @@ def markdown(camp, scaling, build) -> str:
                 "and a regular pip install leave it) and the critical-speed search: "
                 f"{fmt_time(camp['t_cli'] - camp['t_imports'])} beyond that floor. At 30x the whole command would "
                 f"have {fmt_time(camp['t_ross'] / 30)}, {100 * camp['t_imports'] / (camp['t_ross'] / 30):.0f} % of "
-                "it taken by the floor. (ii) "
+                "it taken by the floor. The computation spends "
+                f"{fmt_time(camp['t_linalg'])} inside LAPACK-backed SciPy and NumPy calls (their argument checks "
+                f"included; `linear_algebra_time`, median of {camp['repeats']}; "
+                f"{calls_text(camp['linalg_calls'])}): the floor and that alone come to "
+                f"{fmt_time(camp['t_imports'] + camp['t_linalg'])}, "
+                f"{(camp['t_imports'] + camp['t_linalg']) / (camp['t_ross'] / 30):.2f} of the 30x budget, before any "
+                "Python, model loading or assembly. (ii) "
                 f"`solver=\"auto\"` chose {', '.join(solvers)} (``analysis.DENSE_LIMIT`` = {analysis.DENSE_LIMIT} "
                 "free DOFs). (iii) ROSS's `Rotor.__init__` (pandas tables, per-element DOF maps) dominates its "
                 "build.", ""]
     return "\n".join(out)
+
+
+def calls_text(calls: Counter) -> str:
+    return ", ".join(f"{name} x {count}" for name, count in sorted(calls.items()))
 
 
 def write_readme(text: str, header: str) -> None:
