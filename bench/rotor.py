@@ -118,6 +118,11 @@ def fmt_bytes(b: float) -> str:
     return f"{b:.0f} B"
 
 
+def calls_text(calls: Counter) -> str:
+    """Call counts as ``name x count``, sorted by name."""
+    return ", ".join(f"{name} x {count}" for name, count in sorted(calls.items()))
+
+
 def lateral_ross_frequencies(rotor_ross, modal) -> np.ndarray:
     """Damped frequencies (Hz) of the lateral modes of a ROSS ModalResults (the axial and
     torsional modes, uncoupled from bending, have no lateral content)."""
@@ -195,6 +200,7 @@ def bench_campbell(repeats: int, ross_repeats: int, n_elements=100, n_speeds=50,
     # like for like: ROSS's run_campbell searches no critical speeds -> orders=()
     t_conegen, result = median_time(lambda: analysis.campbell(system, speeds, k=n_modes, orders=()), repeats)
     t_orders, _ = median_time(lambda: analysis.campbell(system, speeds, k=n_modes), repeats)
+    # separate runs: the wrappers' own cost would inflate t_orders
     t_linalg, linalg_calls = linear_algebra_time(system, speeds, n_modes, repeats)
     progress(f"conegen campbell {t_conegen:.3g} s; ROSS run_campbell ...")
     # ROSS caches run_campbell per Rotor object (a repeat on the same object takes ~0.02 s) and its
@@ -363,10 +369,6 @@ def markdown(camp, scaling, build) -> str:
                 "free DOFs). (iii) ROSS's `Rotor.__init__` (pandas tables, per-element DOF maps) dominates its "
                 "build.", ""]
     return "\n".join(out)
-
-
-def calls_text(calls: Counter) -> str:
-    return ", ".join(f"{name} x {count}" for name, count in sorted(calls.items()))
 
 
 def write_readme(text: str, header: str) -> None:
