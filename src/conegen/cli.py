@@ -91,7 +91,7 @@ def _element(args: argparse.Namespace) -> int:
 
 # --- rotor commands ---------------------------------------------------------------------------
 
-RPM = 2.0 * math.pi / 60.0  # rad/s per rev/min
+from .units import RPM
 
 
 def _analysis():

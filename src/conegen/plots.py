@@ -23,7 +23,7 @@ from .files import atomic_path
 
 __all__ = ["PlotUnavailable", "available", "plot_campbell", "plot_mode_shape", "plot_stability", "plot_unbalance_response"]
 
-RPM = 2.0 * math.pi / 60.0
+from .units import RPM
 _WHIRL_STYLE = {"forward": dict(color="tab:red", marker="^", label="forward"),
                 "backward": dict(color="tab:blue", marker="v", label="backward"),
                 "mixed": dict(color="tab:gray", marker="o", label="mixed")}
