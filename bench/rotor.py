@@ -42,8 +42,10 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from conegen import analysis  # noqa: E402
-from conegen.model import Bearing, Disk, Rotor, Segment, ShaftMaterial  # noqa: E402
-from conegen.system import assemble  # noqa: E402
+from conegen.analysis import eigen, sweep  # noqa: E402
+from conegen.rotor import pencil  # noqa: E402
+from conegen.rotor.model import Bearing, Disk, Rotor, Segment, ShaftMaterial  # noqa: E402
+from conegen.rotor.system import assemble  # noqa: E402
 
 STEEL = ShaftMaterial("steel", 2.11e11, 8.12e10, 7810.0)
 LENGTH = 1.5
@@ -138,7 +140,8 @@ def lateral_ross_frequencies(rotor_ross, modal) -> np.ndarray:
 # --------------------------------------------------------------------------- (i)
 
 # what ``conegen.analysis`` calls of compiled dense and banded linear algebra (LAPACK through
-# SciPy and NumPy): banded LU and solves, the Ritz problems' eigenvalues, QR, Cholesky, the
+# SciPy and NumPy; band LUs in ``conegen.rotor.pencil``, dense problems in ``analysis.eigen`` and
+# ``analysis.sweep``): banded LU and solves, the Ritz problems' eigenvalues, QR, Cholesky, the
 # batched null-vector solves (ARPACK's own iteration at the first speed is left out: the bound
 # is on the low side)
 TIMED_LAPACK = ("dgbtrf", "dgbtrs", "zgbtrf", "zgbtrs")
@@ -179,8 +182,9 @@ def linear_algebra_time(system, speeds, n_modes: int, repeats: int) -> tuple[flo
     totals, calls = [], Counter()
     for _ in range(repeats):
         spent, calls = Counter(), Counter()
-        with (mock.patch.object(analysis, "lapack", _TimedModule(lapack, TIMED_LAPACK, spent, calls)),
-              mock.patch.object(analysis, "sla", _TimedModule(sla, TIMED_SCIPY, spent, calls)),
+        with (mock.patch.object(pencil, "lapack", _TimedModule(lapack, TIMED_LAPACK, spent, calls)),
+              mock.patch.object(eigen, "sla", _TimedModule(sla, TIMED_SCIPY, spent, calls)),
+              mock.patch.object(sweep, "sla", _TimedModule(sla, TIMED_SCIPY, spent, calls)),
               mock.patch.object(np.linalg, "solve", _timed("np.linalg.solve", np.linalg.solve, spent, calls))):
             analysis.campbell(system, speeds, k=n_modes)
         totals.append(sum(spent.values()))

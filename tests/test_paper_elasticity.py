@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from conegen.model import hollow_circle_shear_factor
+from conegen.rotor.model import hollow_circle_shear_factor
 from conegen.paper import elasticity as el
 
 #: Quarter-model levels (4, 2, 1), (8, 2, 2), (16, 2, 4): about 1 s per cone.

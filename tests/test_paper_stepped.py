@@ -17,9 +17,9 @@ from scipy.integrate import quad
 
 from conegen.analysis import modes
 from conegen.element import Cone, Material, element_matrices
-from conegen.model import Rotor, Segment, ShaftMaterial, Support
+from conegen.rotor.model import Rotor, Segment, ShaftMaterial, Support
 from conegen.paper import stepped as st
-from conegen.system import assemble
+from conegen.rotor.system import assemble
 
 TERMS = st.TERMS
 #: Round-off of a 2 x 2 Guyan reduction of <= 64 elements, relative (measured: < 1e-12).

@@ -288,8 +288,8 @@ def test_the_plot_functions_in_process(tmp_path):
     """conegen.plots on results of conegen.analysis directly: log decrements of a Campbell
     (by whirl), a mode shape given on the free DOFs, a Stability without its speeds."""
     from conegen import analysis, plots
-    from conegen.model_file import load_rotor
-    from conegen.system import assemble
+    from conegen.rotor.model_file import load_rotor
+    from conegen.rotor.system import assemble
 
     system = assemble(load_rotor(PINNED))
     result = analysis.campbell(system, [0.0, 100.0], k=4)  # below the first critical: no crossing to refine

@@ -104,8 +104,8 @@ def _analysis():
 
 def _system(args: argparse.Namespace):
     """The assembled model; with ``--plot``, matplotlib is checked first (before any sweep)."""
-    from .model_file import load_rotor
-    from .system import assemble
+    from .rotor.model_file import load_rotor
+    from .rotor.system import assemble
 
     if getattr(args, "plot", None):
         from .plots import available
@@ -388,7 +388,7 @@ def _static(args: argparse.Namespace) -> int:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from .export import export_matrices
+    from .rotor.export import export_matrices
 
     written = export_matrices(_system(args), args.out, format=args.format)
     print(f"wrote {len(written)} files to {args.out}: " + ", ".join(p.name for p in written))

@@ -1,9 +1,19 @@
-"""Rotordynamic analyses of an assembled rotor: complex modes, Campbell diagrams with critical
-speeds, unbalance response, stability, static deflection (see ``conegen.analysis.core``)."""
+"""Rotordynamic analyses of an assembled rotor (``conegen.rotor.system.RotorSystem``): complex
+modes, Campbell diagrams with critical speeds, unbalance response, stability, static deflection.
 
-from .core import (ARPACK_TOL, DENSE_LIMIT, MAX_DAMPING_RATIO, campbell, mac, modes, stability,
-                   static_deflection, unbalance_response)
+Modules, each one job: ``results`` (typed results), ``tolerances``, ``roots`` (MAC, assignment,
+root finding), ``shapes`` (whirl, normalisation, ``Mode`` records), ``eigen`` (eigensolvers),
+``modal`` (``modes``), ``sweep`` (continuation over speed), ``campbell``, ``forced`` (unbalance
+response, static deflection), ``stability``.
+"""
+
+from .campbell import campbell
+from .forced import static_deflection, unbalance_response
+from .modal import modes
 from .results import Campbell, CriticalSpeed, ModalResult, Mode, Response, Stability, Static
+from .roots import mac
+from .stability import stability
+from .tolerances import ARPACK_TOL, DENSE_LIMIT, MAX_DAMPING_RATIO
 
 __all__ = ["ARPACK_TOL", "DENSE_LIMIT", "MAX_DAMPING_RATIO", "Campbell", "CriticalSpeed", "ModalResult",
            "Mode", "Response", "Stability", "Static", "campbell", "mac", "modes", "stability",

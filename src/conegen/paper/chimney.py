@@ -42,7 +42,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from .. import analysis
-from ..model import (
+from ..rotor.model import (
     Rotor,
     Segment,
     ShaftMaterial,
@@ -51,7 +51,7 @@ from ..model import (
     hollow_circle_shear_factor,
 )
 from ..plots import new_figure, save_png
-from ..system import assemble
+from ..rotor.system import assemble
 from .spectral import Converged, converged_frequencies
 
 #: Element counts of the study: the paper's 5, 10, 20 and two more halvings for the order.

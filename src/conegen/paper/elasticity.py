@@ -81,7 +81,7 @@ from scipy.special import betainc
 from threadpoolctl import threadpool_limits
 
 from ..element import Cone, Material, element_matrices
-from ..model import hollow_circle_shear_factor
+from ..rotor.model import hollow_circle_shear_factor
 from ..plots import new_figure, save_png
 from ..files import write_atomic
 

@@ -64,7 +64,7 @@ from scipy.integrate import quad
 from threadpoolctl import threadpool_limits
 
 from ..element import Cone, Material, element_matrices
-from ..model import hollow_circle_shear_factor
+from ..rotor.model import hollow_circle_shear_factor
 from ..plots import new_figure, save_png
 
 __all__ = ["ANGLES_DEG", "DEFAULT_LENGTH", "LENGTHS", "NU", "RHO", "RULES", "SUBELEMENTS", "ConeRow", "E", "G",

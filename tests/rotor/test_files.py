@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 import scipy.sparse as sps
 
-from conegen import export, files
-from conegen.model_file import load_rotor
+from conegen import files
+from conegen.rotor import export
+from conegen.rotor.model_file import load_rotor
 from conegen.plots import save_png
-from conegen.system import assemble
+from conegen.rotor.system import assemble
 
 
 def test_write_atomic_text_and_bytes(tmp_path):
@@ -51,7 +52,7 @@ def test_temporary_keeps_the_suffix(tmp_path):
 
 def test_export_interrupted_leaves_previous_files(tmp_path, monkeypatch):
     """A failing matrix writer (disk full, interrupt) leaves the previous export's file whole."""
-    system = assemble(load_rotor(Path(__file__).parents[1] / "examples" / "pinned_shaft.toml"))
+    system = assemble(load_rotor(Path(__file__).resolve().parents[2] / "examples" / "pinned_shaft.toml"))
     export.export_matrices(system, tmp_path, format="npz")
     before = (tmp_path / "M.npz").read_bytes()
 

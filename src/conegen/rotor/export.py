@@ -31,7 +31,7 @@ from pathlib import Path
 import scipy.io
 import scipy.sparse as sps
 
-from .files import atomic_path
+from ..files import atomic_path
 from .system import RotorSystem
 
 __all__ = ["FORMATS", "export_matrices", "system_matrices"]

@@ -25,10 +25,10 @@ import pytest
 import ross  # noqa: E402  -- a hard requirement of the tests, as in test_reference_codes.py
 
 from conegen.element import element_matrices  # noqa: E402
-from conegen.model import Bearing, Disk, PointMass, Rotor, Segment, ShaftMaterial, Unbalance  # noqa: E402
+from conegen.rotor.model import Bearing, Disk, PointMass, Rotor, Segment, ShaftMaterial, Unbalance  # noqa: E402
 from conegen.ross import (LATERAL, ConegenShaftElement, from_ross_lateral, ross_material,  # noqa: E402
                           ross_unbalance, shaft_elements, to_ross_rotor)
-from conegen.system import assemble  # noqa: E402
+from conegen.rotor.system import assemble  # noqa: E402
 
 pytestmark = pytest.mark.ross
 
@@ -258,7 +258,7 @@ def test_element_api_segment_copy_and_errors(monkeypatch):
 
 
 def test_to_ross_rotor_supports_tables_and_point_masses():
-    from conegen.model import Support
+    from conegen.rotor.model import Support
     table = Bearing(0, [[[1e7, 0], [0, 2e7]], [[2e7, 1e6], [-1e6, 3e7]]], [[1e3, 0], [0, 1e3]],
                     speeds=[0.0, 1000.0])
     rotor = Rotor((Segment(0.8, 0.06, 0.0, STEEL, 4),), bearings=(table,),

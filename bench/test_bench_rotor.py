@@ -9,12 +9,14 @@ import pytest
 
 from bench.rotor import linear_algebra_time, make_rotor
 from conegen import analysis
-from conegen.system import assemble
+from conegen.analysis import eigen, sweep
+from conegen.rotor import pencil
+from conegen.rotor.system import assemble
 
 
 @pytest.fixture(scope="module")
 def small():
-    """The benchmark rotor at 30 elements: 124 free DOFs, banded (``analysis._Band``), 6 speeds."""
+    """The benchmark rotor at 30 elements: 124 free DOFs, banded (``conegen.rotor.pencil.Band``), 6 speeds."""
     return assemble(make_rotor(30)), np.linspace(0.0, 12000.0, 6) * np.pi / 30
 
 
@@ -31,10 +33,10 @@ def test_sees_the_banded_lu_and_the_ritz_problems(small):
 
 def test_leaves_nothing_patched(small):
     system, speeds = small
-    before = (analysis.lapack, analysis.sla, np.linalg.solve)
+    before = (pencil.lapack, eigen.sla, sweep.sla, np.linalg.solve)
     reference = analysis.campbell(system, speeds, k=4)
     linear_algebra_time(system, speeds, n_modes=4, repeats=1)
-    assert (analysis.lapack, analysis.sla, np.linalg.solve) == before
+    assert (pencil.lapack, eigen.sla, sweep.sla, np.linalg.solve) == before
     again = analysis.campbell(system, speeds, k=4)
     np.testing.assert_array_equal(again.frequency_hz, reference.frequency_hz)
     assert [c.speed for c in again.critical_speeds] == [c.speed for c in reference.critical_speeds]
@@ -42,7 +44,7 @@ def test_leaves_nothing_patched(small):
 
 def test_fails_when_the_calls_are_not_seen(small, monkeypatch):
     system, speeds = small
-    # the Ritz problems no longer through analysis.sla: the measurement must refuse, not report ~0
-    monkeypatch.setattr(analysis, "_dense_eigvals", lambda M, C, K: analysis._dense_eig_unlimited(M, C, K)[0])
+    # the Ritz problems no longer through eigen.sla: the measurement must refuse, not report ~0
+    monkeypatch.setattr(sweep, "dense_eigvals", lambda M, C, K: eigen.dense_eig_unlimited(M, C, K)[0])
     with pytest.raises(RuntimeError, match="not seen"):
         linear_algebra_time(system, speeds, n_modes=4, repeats=1)

@@ -28,8 +28,11 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sps
 
-from .element import element_matrices
+from ..element import element_matrices
+from .equations_pending import rotating_frame
 from .model import NODE_DOFS, Rotor
+from .pencil import PencilFamily, PencilParts
+from .stamp import BearingStamp
 
 #: The element's DOFs (paper order) that are node i's, node j's, and the shear sets.
 _PRIMARY_I, _PRIMARY_J = (0, 1, 2, 3), (4, 5, 6, 7)
@@ -138,19 +141,25 @@ class RotorSystem:
         values = np.concatenate([-np.ones(first.size), np.ones(first.size)])
         return sps.csr_matrix((values, (rows, cols)), shape=(n, n))
 
+    @cached_property
+    def positions(self) -> np.ndarray:
+        """The free-DOF position of every DOF (-1: fixed by a support)."""
+        position = np.full(self.n_dofs, -1, dtype=np.intp)
+        position[self.free] = np.arange(self.free.size)
+        return position
+
+    def _bearing_dofs(self) -> np.ndarray:
+        return np.array([[self.dofs.index(b.node, kind) for kind in ("v", "w")] for b in self.rotor.bearings],
+                        dtype=np.intp).reshape(-1, 2)
+
+    @cached_property
+    def bearing_stamp(self) -> BearingStamp:
+        """The bearings' blocks on the full DOF set."""
+        return BearingStamp(self.rotor.bearings, self._bearing_dofs(), self.n_dofs)
+
     def bearing_matrices(self, speed: float) -> tuple[sps.csr_matrix, sps.csr_matrix]:
         """(Kb, Cb) of the bearings and seals at a spin speed (rad/s), full DOF set."""
-        rows, cols, k_values, c_values = [], [], [], []
-        for bearing in self.rotor.bearings:
-            stiffness, damping = bearing.coefficients(speed)
-            index = [self.dofs.index(bearing.node, "v"), self.dofs.index(bearing.node, "w")]
-            for r in range(2):
-                for c in range(2):
-                    rows.append(index[r]), cols.append(index[c])
-                    k_values.append(stiffness[r, c]), c_values.append(damping[r, c])
-        shape = (self.n_dofs, self.n_dofs)
-        return (sps.csr_matrix((k_values, (rows, cols)), shape=shape),
-                sps.csr_matrix((c_values, (rows, cols)), shape=shape))
+        return self.bearing_stamp.matrices(speed)
 
     def reduce(self, matrix):
         """A matrix or vector restricted to the free DOFs."""
@@ -159,47 +168,33 @@ class RotorSystem:
         return matrix[self.free]
 
     @cached_property
-    def _bearing_slots(self) -> np.ndarray:
-        """(bearings, 2): the free-DOF positions of each bearing node's v and w (-1: fixed)."""
-        position = np.full(self.n_dofs, -1)
-        position[self.free] = np.arange(self.free.size)
-        return np.array([[position[self.dofs.index(b.node, kind)] for kind in ("v", "w")]
-                         for b in self.rotor.bearings], dtype=int).reshape(-1, 2)
-
-    def _free_bearing_matrices(self, speed: float) -> tuple[sps.csr_matrix, sps.csr_matrix]:
-        """``bearing_matrices`` on the free DOFs, built there directly (what a sweep calls per speed)."""
-        n = self.free.size
-        slots = self._bearing_slots
-        coefficients = [b.coefficients(speed) for b in self.rotor.bearings]
-        rows = np.broadcast_to(slots[:, :, None], (slots.shape[0], 2, 2))
-        cols = np.broadcast_to(slots[:, None, :], (slots.shape[0], 2, 2))
-        keep = (rows >= 0) & (cols >= 0)
-        index = (rows[keep], cols[keep])
-        return tuple(sps.csr_matrix((np.array([c[part] for c in coefficients]).reshape(-1, 2, 2)[keep], index),
-                                    shape=(n, n)) for part in (0, 1))
+    def free_parts(self) -> PencilParts:
+        """The speed-independent matrices on the free DOFs, reduced once, and the bearings' stamp
+        there (what every ``fixed_frame`` of a sweep combines)."""
+        stamp = BearingStamp(self.rotor.bearings, self.positions[self._bearing_dofs()], self.free.size)
+        return PencilParts(self.reduce(self.M), self.reduce(self.G), self.reduce(self.KE + self.KA),
+                           self.reduce(self.Dv), self.reduce(self.KCv), self.reduce(self.Dh), self.reduce(self.KCh),
+                           stamp)
 
     @cached_property
-    def _free_parts(self) -> dict[str, sps.csr_matrix]:
-        """The speed-independent matrices on the free DOFs, reduced once (what every
-        ``fixed_frame`` call of a sweep combines)."""
-        parts = {"M": self.M, "G": self.G, "K": self.KE + self.KA, "Dv": self.Dv, "KCv": self.KCv,
-                 "Dh": self.Dh, "KCh": self.KCh}
-        return {name: self.reduce(matrix) for name, matrix in parts.items()}
+    def pencils(self) -> PencilFamily:
+        """The fixed-frame pencil K + s C + s^2 M at any speed (``conegen.rotor.pencil``)."""
+        return PencilFamily(self.free_parts)
+
+    def hysteretic_factor(self, speed: float, whirl: float | None) -> float:
+        """1 / |omega - Omega| of hysteretic internal damping (0 without it); ``whirl`` omega in
+        rad/s, signed (> 0 forward)."""
+        if not self.hysteretic:
+            return 0.0
+        if whirl is None or whirl == speed:
+            raise ValueError("whirl: hysteretic damping needs a whirl speed different from the spin")
+        return 1.0 / abs(whirl - speed)
 
     def fixed_frame(self, speed: float, whirl: float | None = None) -> tuple[sps.csr_matrix, ...]:
         """(M, C, K) on the free DOFs at spin speed Omega (rad/s); hysteretic internal
         damping needs the whirl speed omega (rad/s, signed: > 0 forward)."""
-        Kb, Cb = self._free_bearing_matrices(speed)
-        parts = self._free_parts
-        C = Cb + parts["Dv"] - speed * parts["G"]
-        K = parts["K"] + Kb - speed * parts["KCv"]
-        if self.hysteretic:
-            if whirl is None or whirl == speed:
-                raise ValueError("whirl: hysteretic damping needs a whirl speed different from the spin")
-            factor = 1.0 / abs(whirl - speed)
-            C = C + factor * parts["Dh"]
-            K = K - speed * factor * parts["KCh"]
-        return parts["M"].copy(), C, K
+        pencil = self.pencils.at(speed, self.hysteretic_factor(speed, whirl))
+        return pencil.M.copy(), pencil.C, pencil.K
 
     def rotating_frame(self, speed: float, whirl: float | None = None) -> tuple[sps.csr_matrix, ...]:
         """(M, C, K) in the rotating frame (supports must be isotropic: kvv = kww, cvv = cww,
@@ -214,15 +209,10 @@ class RotorSystem:
                 raise ValueError(f"{support.label}: the rotating frame needs isotropic supports")
         Kb, Cb = self.bearing_matrices(speed)
         N = self.quarter_turn
-        internal = self.Dv
-        if self.hysteretic:
-            if whirl is None or whirl == speed:
-                raise ValueError("whirl: hysteretic damping needs a whirl speed different from the spin")
-            internal = internal + self.Dh / abs(whirl - speed)
+        internal = self.Dv + self.hysteretic_factor(speed, whirl) * self.Dh
+        M, C, K = rotating_frame(self.M, self.KE + self.KA, self.G, internal, speed, N)
         # bearings (isotropic) commute with the rotation; their damping adds Omega Cb N to K
-        C = Cb + 2 * speed * self.M @ N + internal - speed * self.G
-        K = self.KE + self.KA + Kb + speed * Cb @ N - speed**2 * (self.M + self.G @ N)
-        return self.reduce(self.M), self.reduce(C), self.reduce(K)
+        return self.reduce(M), self.reduce(C + Cb), self.reduce(K + Kb + speed * Cb @ N)
 
     def unbalance_force(self, speed: float) -> np.ndarray:
         """Complex amplitude F (free DOFs): the force is Re(F e^{i Omega t}) = Omega^2 (Qc cos + Qs sin)."""

@@ -19,12 +19,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
-from .element import Cone, Material
-from .inputs import InvalidInputType
+from ..element import Cone, Material
+from ..inputs import InvalidInputType
 
 ShearForm = Literal["nodal", "condensed"]
 #: Lateral DOFs of a node, in order: translations v, w and rotations B, Gamma (the element's).
@@ -178,6 +178,21 @@ class PointMass:
     def __post_init__(self) -> None:
         object.__setattr__(self, "node", _node(self.label, self.node))
         object.__setattr__(self, "mass", _number(self.label, "mass", self.mass, nonnegative=True))
+
+
+@runtime_checkable
+class BearingLaw(Protocol):
+    """A node element acting between a node and the ground on its translations (v, w): what a
+    bearing or a seal is to the system layer. A new bearing or seal law is one class with these
+    members (its numbers checked in its ``__post_init__`` with this module's validators); the
+    system stamps its blocks (``conegen.rotor.stamp``) and every analysis sees it."""
+
+    node: int
+    label: str
+
+    def coefficients(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
+        """(stiffness, damping): 2x2 arrays on (v, w) at a spin speed (rad/s), N/m and N s/m."""
+        ...
 
 
 @dataclass(frozen=True)

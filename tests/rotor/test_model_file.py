@@ -14,8 +14,8 @@ import pytest
 import scipy.io
 import scipy.sparse as sps
 
-from conegen.export import export_matrices, system_matrices
-from conegen.model import (
+from conegen.rotor.export import export_matrices, system_matrices
+from conegen.rotor.model import (
     Bearing,
     DistributedUnbalance,
     Disk,
@@ -26,10 +26,10 @@ from conegen.model import (
     Support,
     Unbalance,
 )
-from conegen.model_file import RPM, load_rotor, rotor_from_dict
-from conegen.system import assemble
+from conegen.rotor.model_file import RPM, load_rotor, rotor_from_dict
+from conegen.rotor.system import assemble
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 # Every key of the schema, once at least.
 FULL = """\

@@ -91,7 +91,7 @@ from .model import (
 __all__ = ["load_rotor", "rotor_from_dict", "TOP_LEVEL_KEYS", "RPM"]
 
 #: rad/s per rev/min.
-from .units import RPM
+from ..units import RPM
 #: The tables a model file may hold.
 TOP_LEVEL_KEYS = ("model", "materials", "shaft", "disk", "point_mass", "bearing", "seal", "support",
                   "unbalance", "distributed_unbalance")

@@ -24,7 +24,10 @@ from reference.timoshenko_pinned import (
 )
 
 from conegen import analysis as an
-from conegen.model import (
+from conegen.analysis import roots, shapes
+from conegen.analysis import sweep as sweep_module
+from conegen.rotor import pencil as pencil_module
+from conegen.rotor.model import (
     Bearing,
     Disk,
     DistributedUnbalance,
@@ -34,7 +37,7 @@ from conegen.model import (
     Support,
     Unbalance,
 )
-from conegen.system import assemble
+from conegen.rotor.system import assemble
 
 try:
     from threadpoolctl import threadpool_limits
@@ -231,7 +234,7 @@ def test_hysteretic_damping_whirl_iteration():
             M, C, K = system.fixed_frame(speed, whirl=omega)
             x = mode.shape[system.free]
             lam = mode.eigenvalue
-            assert an._residual(M, C, K, lam, x) < 1e-9
+            assert shapes.residual(M, C, K, lam, x) < 1e-9
         first_forward = next(m for m in result.modes if m.whirl == "forward")
         assert np.sign(first_forward.log_dec) == sign
         sparse = an.modes(system, speed, k=4, solver="sparse")
@@ -301,12 +304,13 @@ def test_internal_damping_in_the_unbalance_response():
         x = np.zeros(system.n_dofs, dtype=complex)
         x[system.dofs.lateral("v")], x[system.dofs.lateral("w")] = X.v[0], X.w[0]
         # rotations/shear are not in Response: solve again for the full vector
-        Z = an._response_matrix(system, speed, N)
+        M0, C0, K0 = hysteresis_free.fixed_frame(speed)
+        backward = (sps.identity(system.free.size) + 1j * N) / 2   # P-
+        Z = K0 + 1j * speed * C0 - speed**2 * M0 + 1j * (system.reduce(system.Dh) @ backward)
         full = sps.linalg.spsolve(Z.tocsc(), system.unbalance_force(speed))
         assert np.allclose(system.expand(full)[system.dofs.lateral("v")], X.v[0], rtol=1e-12, atol=0)
         plus, minus = (full - 1j * (N @ full)) / 2, (full + 1j * (N @ full)) / 2
         assert np.linalg.norm(minus) > 1e-3 * np.linalg.norm(full)   # the backward part is there
-        M0, C0, K0 = hysteresis_free.fixed_frame(speed)
         Mb, Cb, Kb = system.fixed_frame(speed, whirl=-speed)
         residual = ((K0 + 1j * speed * C0 - speed**2 * M0) @ plus + (Kb + 1j * speed * Cb - speed**2 * Mb) @ minus
                     - system.unbalance_force(speed))
@@ -509,12 +513,12 @@ def _tapered_bearing_rotor(elements: int = 40, bearings=None) -> Rotor:
 
 def _counting_sweep(monkeypatch) -> list:
     sweeps = []
-    original = an._Sweep.__init__
+    original = sweep_module.Sweep.__init__
 
     def init(self, *args, **kwargs):
         original(self, *args, **kwargs)
         sweeps.append(self)
-    monkeypatch.setattr(an._Sweep, "__init__", init)
+    monkeypatch.setattr(sweep_module.Sweep, "__init__", init)
     return sweeps
 
 
@@ -553,8 +557,8 @@ def test_campbell_continuation_falls_back_where_the_modes_jump(monkeypatch):
     system = assemble(_tapered_bearing_rotor(bearings=bearings))
     speeds = np.array([0.0, 250.0, 500.0, 510.0, 800.0])
 
-    def sweep() -> tuple[an._Sweep, list[np.ndarray]]:
-        state, carried, found = an._Sweep(system, 10), None, []
+    def sweep() -> tuple[sweep_module.Sweep, list[np.ndarray]]:
+        state, carried, found = sweep_module.Sweep(system, 10), None, []
         for speed in speeds:
             result, carried = state.modes(speed, carried)
             found.append(np.sort([m.frequency_hz for m in result]))
@@ -564,9 +568,9 @@ def test_campbell_continuation_falls_back_where_the_modes_jump(monkeypatch):
     assert state.solved == 2 and state.continued == 3
     for speed, frequencies in zip(speeds, found):
         np.testing.assert_allclose(frequencies, an.modes(system, speed, 10).frequency_hz, rtol=1e-9)
-    monkeypatch.setattr(an, "CONTINUATION_STEP", 1e300)
-    monkeypatch.setattr(an, "CONTINUATION_TOL", 1e300)
-    monkeypatch.setattr(an, "CONTINUATION_MARGIN", 0)  # keep = count: no margin test
+    monkeypatch.setattr(sweep_module, "CONTINUATION_STEP", 1e300)
+    monkeypatch.setattr(sweep_module, "CONTINUATION_TOL", 1e300)
+    monkeypatch.setattr(sweep_module, "CONTINUATION_MARGIN", 0)  # keep = count: no margin test
     state, unchecked = sweep()
     assert state.solved == 1
     assert not np.allclose(unchecked[3], found[3], rtol=1e-6)
@@ -593,13 +597,32 @@ def test_campbell_critical_speeds_equal_a_search_on_full_solves():
         assert c.speed == pytest.approx(exact, rel=1e-9)
 
 
+def _fixed_frame_by_hand(system, speed: float) -> tuple[np.ndarray, ...]:
+    """The fixed-frame (M, C, K) on the free DOFs formed densely from the global matrices and each
+    bearing's coefficients placed by its node's DOF indices (the equations of ``conegen.rotor.system``),
+    without the pencil family, the bearing stamp or ``conegen.element.equations``."""
+    n = system.n_dofs
+    Kb, Cb = np.zeros((n, n)), np.zeros((n, n))
+    for bearing in system.rotor.bearings:
+        k, c = bearing.coefficients(speed)
+        index = [system.dofs.index(bearing.node, "v"), system.dofs.index(bearing.node, "w")]
+        Kb[np.ix_(index, index)] += k
+        Cb[np.ix_(index, index)] += c
+    dense = {name: getattr(system, name).toarray() for name in ("M", "G", "KE", "KA", "Dv", "KCv")}
+    C = Cb + dense["Dv"] - speed * dense["G"]
+    K = dense["KE"] + dense["KA"] + Kb - speed * dense["KCv"]
+    keep = np.ix_(system.free, system.free)
+    return dense["M"][keep], C[keep], K[keep]
+
+
 @pytest.mark.parametrize("shear", ["condensed", "nodal"])
-def test_pencil_family_equals_fixed_frame(shear):
-    """What a sweep forms per speed (``_PencilFamily.at``: data arrays on fixed patterns) is
-    ``RotorSystem.fixed_frame``: M, C and K to rounding (1e-15 of each matrix's largest entry) on a
-    rotor with viscous internal damping, an axial load, a speed-dependent bearing table (between,
-    at and beyond its speeds), a constant bearing and a support, and the band storage is each
-    matrix's entries (the sum K + s C + s^2 M against the sparse sum, at a complex s)."""
+def test_pencil_family_equals_the_equations_formed_by_hand(shear):
+    """What every analysis forms per speed (``system.pencils.at``: data arrays on fixed patterns,
+    also behind ``RotorSystem.fixed_frame``) equals the fixed-frame equations formed densely by
+    hand (``_fixed_frame_by_hand``): M, C and K to rounding (1e-15 of each matrix's largest entry)
+    on a rotor with viscous internal damping, an axial load, a speed-dependent bearing table
+    (between, at and beyond its speeds), a constant bearing and a support, and the band storage is
+    each matrix's entries (the sum K + s C + s^2 M against the dense sum, at a complex s)."""
     table = [0.0, 400.0, 900.0]
     stiffness = [np.array([[1e7, 2e6], [-1e6, 3e7]]) * f for f in (1.0, 1.5, 3.0)]
     damping = [np.array([[2e3, 1e2], [1e2, 4e3]]) * f for f in (1.0, 0.5, 0.2)]
@@ -610,16 +633,17 @@ def test_pencil_family_equals_fixed_frame(shear):
                             Bearing(9, [[2e7, 0.0], [0.0, 2e7]], [[1e3, 0.0], [0.0, 1e3]])),
                   supports=(Support(10, ("v", "w")),), shear=shear)
     system = assemble(rotor)
-    family = an._PencilFamily(system)
     for speed in (0.0, 250.0, 400.0, 1200.0):
-        pencil = family.at(speed)
-        for got, expected in zip((pencil.M, pencil.C, pencil.K), system.fixed_frame(speed)):
-            scale = abs(expected).max()
-            assert abs(got - expected).max() <= 1e-15 * scale
+        pencil = system.pencils.at(speed)
+        expected = _fixed_frame_by_hand(system, speed)
+        for got, want in zip((pencil.M, pencil.C, pencil.K), expected):
+            assert np.abs(got.toarray() - want).max() <= 1e-15 * np.abs(want).max()
+        for got, want in zip(system.fixed_frame(speed), expected):
+            assert np.abs(got.toarray() - want).max() <= 1e-15 * np.abs(want).max()
         s = -3.0 + 700.0j
         band = pencil.complex_bands[0] * s * s + pencil.complex_bands[2] + s * pencil.complex_bands[1]
-        M, C, K = system.fixed_frame(speed)
-        dense = (K + s * C + s * s * M).toarray()
+        M, C, K = expected
+        dense = K + s * C + s * s * M
         lower, upper = pencil.band.lower, pencil.band.upper
         rows, cols = np.nonzero(np.abs(dense) > 0)
         assert np.all(np.abs(rows - cols) <= max(lower, upper))
@@ -632,9 +656,9 @@ def test_pencil_band_and_sparse_factorisations_agree(monkeypatch, fraction):
     """The banded LAPACK factorisation of K + s C + s^2 M (the default: the node order is
     banded) and SuperLU (BAND_FRACTION = 0 forces it) give the modes of the dense solver to
     1e-10 (sparse solver, 400+ free DOFs)."""
-    monkeypatch.setattr(an, "BAND_FRACTION", fraction)
+    monkeypatch.setattr(pencil_module, "BAND_FRACTION", fraction)
     system = assemble(_tapered_bearing_rotor(elements=101))
-    assert an._Pencil.of(*system.fixed_frame(0.0)).banded == (fraction > 0)
+    assert pencil_module.Pencil.of(*system.fixed_frame(0.0)).banded == (fraction > 0)
     sparse = an.modes(system, 700.0, 6, solver="sparse")
     dense = an.modes(system, 700.0, 6, solver="dense")
     np.testing.assert_allclose(sparse.frequency_hz, dense.frequency_hz, rtol=1e-10)
@@ -646,17 +670,17 @@ def test_pencil_band_and_sparse_factorisations_agree(monkeypatch, fraction):
     (lambda x: math.exp(x) - 1e6, 0.0, 20.0), (lambda x: 1e-8 * math.atan(x - 0.3), -5.0, 5.0),
     (lambda x: x - 1e-3, 0.0, 1e4), (lambda x: math.tanh(50 * (x - 0.7)), 0.0, 1.0)])
 def test_root_finder_equals_brentq(f, low, high):
-    """``analysis._root`` (Illinois regula falsi, used instead of scipy.optimize for its import
+    """``analysis.roots.bracketed_root`` (Illinois regula falsi, used instead of scipy.optimize for its import
     cost) finds brentq's root to the tolerance asked (1e-12 of the bracket end)."""
     xtol = 1e-12 * high
     exact = scipy.optimize.brentq(f, low, high, xtol=xtol / 10, rtol=1e-15)
-    assert abs(an._root(f, low, high, xtol=xtol, rtol=1e-14) - exact) <= 2 * xtol + 1e-14 * abs(exact)
+    assert abs(roots.bracketed_root(f, low, high, xtol=xtol, rtol=1e-14) - exact) <= 2 * xtol + 1e-14 * abs(exact)
     with pytest.raises(ValueError, match="does not bracket"):
-        an._root(lambda x: x * x + 1, -1.0, 1.0, xtol=1e-9)
+        roots.bracketed_root(lambda x: x * x + 1, -1.0, 1.0, xtol=1e-9)
 
 
 def test_assignment_equals_linear_sum_assignment():
-    """``analysis._assignment`` (scipy.sparse.csgraph matching on 1 + MAC) reaches the optimum of
+    """``analysis.roots.assignment`` (scipy.sparse.csgraph matching on 1 + MAC) reaches the optimum of
     ``scipy.optimize.linear_sum_assignment`` on 300 seeded random MAC-like tables (rows <= columns,
     30 % exact zeros), and assigns distinct columns; both of its paths are taken (each row's
     maximum in a column of its own, and the matching)."""
@@ -667,7 +691,7 @@ def test_assignment_equals_linear_sum_assignment():
         cols = rows + rng.integers(0, 5)
         table = rng.random((rows, cols))
         table[rng.random((rows, cols)) < 0.3] = 0.0
-        assigned = an._assignment(table)
+        assigned = roots.assignment(table)
         r, c = scipy.optimize.linear_sum_assignment(-table)
         assert len(set(assigned)) == rows
         assert table[np.arange(rows), assigned].sum() == pytest.approx(table[r, c].sum(), rel=1e-12, abs=1e-12)

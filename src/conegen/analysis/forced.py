@@ -1,0 +1,106 @@
+"""Forced responses: the steady synchronous unbalance response and the static deflection under
+gravity."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
+
+from ..rotor.system import RotorSystem
+from .results import Response, Static
+from .shapes import quarter_turn_free
+
+
+def _response_solve(system: RotorSystem, speed: float, N):
+    """X = Z(Omega)^-1 F on the free DOFs, Z = K_eff + i Omega C_eff - Omega^2 M: the fixed-frame
+    pencil P(s) = K + s C + s^2 M at s = i Omega (``system.pencils``), factorised as a band, plus
+    i Dh P- with hysteretic damping (then by SuperLU; ``unbalance_response``)."""
+    pencil = system.pencils.at(speed)
+    s = 1j * speed
+    if not system.hysteretic:
+        return pencil.factor(s)
+    if N is None:
+        raise ValueError("hysteretic damping in the unbalance response needs supports that fix "
+                     "whole (v, w) and (B, Gamma) pairs")
+    n = system.free.size
+    backward = (sps.identity(n, format="csr") + 1j * N) / 2   # P-: N P- x = -i P- x
+    hysteretic = system.free_parts.hysteretic_damping
+    Z = pencil.K.astype(complex) + s * pencil.C + (s * s) * pencil.M + 1j * (hysteretic @ backward)
+    return spla.splu(Z.tocsc()).solve
+
+
+def unbalance_response(system: RotorSystem, speeds: Sequence[float], nodes: Sequence[int], *,
+                       progress: Callable[[int, int], None] | None = None) -> Response:
+    """Steady synchronous response to the unbalance, q = Re(X e^{i Omega t}):
+
+        (K_eff + i Omega C_eff - Omega^2 M) X = F(Omega) = Omega^2 (Qc - i Qs)
+
+    (``system.unbalance_force``), K_eff = KE + KA + Kb(Omega) - Omega KCv,
+    C_eff = Cb(Omega) + Dv - Omega G, one LU per speed on the free DOFs (``_response_solve``).
+
+    Viscous internal damping needs nothing more: on X = X+ + X-, N X+- = +-i X+-,
+    i Omega Dv X - Omega KCv X = i Omega Dv (I + i N) X = 2 i Omega Dv P- X (KC = KE N), so the
+    forward part (relative whirl 0) is undamped and the backward part (relative whirl
+    -2 Omega) sees 2 i Omega eta_v KE.
+
+    Hysteretic internal damping, eta_h / |omega - Omega| at the relative whirl, is applied to
+    the two parts separately with P+- = (I -+ i N) / 2. Forward part, omega = Omega:
+    (i Omega Dh - Omega Dh N) X+ / |omega - Omega| = (i Omega - i Omega) Dh X+ / 0 -> 0 (no
+    internal damping of a synchronous forward whirl). Backward part, omega = -Omega,
+    |omega - Omega| = 2 Omega: (i Omega Dh - Omega Dh N) X- / (2 Omega) = (i Dh + i Dh) X- / 2
+    = i eta_h KE P- X. So Z gains + i Dh P- (needs supports fixing whole pairs).
+    ``progress(i, total)`` is called after each speed."""
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    nodes = tuple(int(n) for n in nodes)
+    N = quarter_turn_free(system) if system.hysteretic else None
+    iv = system.dofs.lateral("v")[list(nodes)]
+    iw = system.dofs.lateral("w")[list(nodes)]
+    v = np.empty((speeds.size, len(nodes)), dtype=complex)
+    w = np.empty_like(v)
+    for s, speed in enumerate(speeds):
+        solve = _response_solve(system, speed, N)
+        X = system.expand(solve(system.unbalance_force(speed).astype(complex)))
+        v[s], w[s] = X[iv], X[iw]
+        if progress is not None:
+            progress(s + 1, speeds.size)
+    for a in (speeds, v, w):
+        a.setflags(write=False)
+    return Response(speeds, nodes, v, w)
+
+
+def static_deflection(system: RotorSystem, gravity: tuple[float, float] = (-9.80665, 0.0),
+                      speed: float = 0.0) -> Static:
+    """Static deflection under gravity (m/s^2 along v, w): K q = F on the free DOFs with
+    K = KE + KA + Kb(speed), F = M g (``system.gravity_force``, the consistent load).
+
+    Reactions (forces on the rotor): at a support, R = (K q - F) at its fixed v, w DOFs
+    (including the bearing stiffness of that node: the support carries what its fixed DOF
+    would have carried); at a bearing, -Kb q at its free v, w. As KE and KA have the rigid
+    translation in their null space, the reactions and the weight sum to zero."""
+    Kb, _ = system.bearing_matrices(speed)
+    K = (system.KE + system.KA + Kb).tocsr()
+    F = system.gravity_force(gravity)
+    q_free = spla.splu(system.reduce(K).tocsc()).solve(system.reduce(F))
+    q = system.expand(q_free)
+    residual = K @ q - F
+    free = np.zeros(system.n_dofs, dtype=bool)
+    free[system.free] = True
+    bearing_force = -(Kb @ q)
+    reactions = []
+    for support in system.rotor.supports:
+        forces = []
+        for kind in ("v", "w"):
+            index = system.dofs.index(support.node, kind)
+            forces.append(float(residual[index]) if not free[index] else 0.0)
+        reactions.append((support.label, support.node, forces[0], forces[1]))
+    for bearing in system.rotor.bearings:
+        forces = []
+        for kind in ("v", "w"):
+            index = system.dofs.index(bearing.node, kind)
+            forces.append(float(bearing_force[index]) if free[index] else 0.0)
+        reactions.append((bearing.label, bearing.node, forces[0], forces[1]))
+    q.setflags(write=False)
+    return Static(q, tuple(reactions))

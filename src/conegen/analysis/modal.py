@@ -1,0 +1,102 @@
+"""The modes of a rotor at one speed (``modes``), in the fixed or the rotating frame, with the
+whirl iteration of hysteretic internal damping.
+
+Hysteretic internal damping (``system.hysteretic``) depends on the whirl speed of
+the mode itself: per mode a fixed-point iteration omega_{k+1} = s Im lambda(omega_k)
+with s = +1 forward, -1 backward (signed whirl), the roots of the equations with
+Dh / |omega_k - Omega| and Omega KCh / |omega_k - Omega|, the mode followed by its
+shape (MAC), started from the modes without hysteretic damping, until
+|omega_{k+1} - omega_k| <= 1e-10 |omega_k| (at most 100 iterations; a mode whose
+whirl reaches the spin speed exactly, a synchronous forward whirl, has a singular
+factor and is not supported). In the rotating frame the same iteration runs on the
+rotating-frame frequency, which is the relative whirl there; the whirl labels of
+rotating-frame modes describe orbits relative to the rotor.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import replace
+
+import numpy as np
+import scipy.sparse as sps
+
+from ..rotor.system import RotorSystem
+from .eigen import blas_threads, dense_eig, lowest_roots, refine, sparse_eig, underdamped
+from .results import ModalResult, Mode
+from .roots import mac_matrix
+from .shapes import make_mode, make_modes, quarter_turn_free, signed_whirl
+from .tolerances import DENSE_LIMIT, Frame, Solver
+
+
+def frame_matrices(system: RotorSystem, speed: float, frame: str, whirl: float | None = None):
+    if frame == "fixed":
+        return system.fixed_frame(speed, whirl)
+    if frame == "rotating":
+        return system.rotating_frame(speed, whirl)
+    raise ValueError(f"frame: expected 'fixed' or 'rotating', got {frame!r}")
+
+
+def without_hysteretic(system: RotorSystem) -> RotorSystem:
+    zero = sps.csr_matrix(system.Dh.shape)
+    return replace(system, Dh=zero, KCh=zero)
+
+
+def modes(system: RotorSystem, speed: float, k: int = 12, *, solver: Solver = "auto",
+          frame: Frame = "fixed") -> ModalResult:
+    """The lowest ``k`` underdamped modes at spin speed ``speed`` (rad/s), ascending damped
+    frequency, from the fixed-frame (``system.fixed_frame``) or rotating-frame
+    (``system.rotating_frame``) equations; the eigenproblem, solvers, whirl and the
+    hysteretic iteration are in the module docstring. ``solver="auto"``: dense up to
+    ``DENSE_LIMIT`` free DOFs, sparse shift-invert above."""
+    if k < 1:
+        raise ValueError(f"k: must be >= 1 ({k!r})")
+    if solver not in ("auto", "dense", "sparse"):
+        raise ValueError(f"solver: expected 'auto', 'dense' or 'sparse', got {solver!r}")
+    with blas_threads(system.free.size, solver):
+        return _modes(system, float(speed), k, solver, frame)
+
+
+def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -> ModalResult:
+    chosen = solver if solver != "auto" else ("dense" if system.free.size <= DENSE_LIMIT else "sparse")
+    N = quarter_turn_free(system)
+    base = without_hysteretic(system) if system.hysteretic else system
+    M, C, K = frame_matrices(base, speed, frame)
+    lam, X = lowest_roots(M, C, K, k, chosen, N)
+    result = make_modes(system, lam, X)
+    if system.hysteretic:
+        result = [hysteretic_mode(system, speed, mode, chosen, frame, N) for mode in result]
+        result.sort(key=lambda m: m.frequency_hz)
+    return ModalResult(speed, tuple(result), chosen, frame)
+
+
+def hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, frame: str, N) -> Mode:
+    """Fixed point on the whirl speed of one mode (module docstring). In the rotating frame the
+    signed rotating-frame frequency omega_r is the relative whirl: the fixed-frame whirl passed
+    to ``rotating_frame`` is omega_r + Omega."""
+    whirl = signed_whirl(mode, system)
+    reference = mode.shape[system.free]
+    shift = speed if frame == "rotating" else 0.0
+    for _ in range(100):
+        absolute = whirl + shift
+        if absolute == speed:
+            absolute = speed * (1 + 1e-12) + 1e-12
+        M, C, K = frame_matrices(system, speed, frame, absolute)
+        if solver == "dense":
+            lam, X = dense_eig(M, C, K)
+        else:
+            lam, X = sparse_eig(M, C, K, 12, 1j * abs(whirl))
+        lam, X = underdamped(lam, X, M, K)
+        if lam.size == 0:
+            break
+        j = int(np.argmax(mac_matrix(reference[:, None], X)[0]))
+        lam, X = refine(M, C, K, lam[j:j + 1], X[:, j:j + 1])
+        mode = make_mode(system, lam[0], X[:, 0])
+        reference = mode.shape[system.free]
+        new = signed_whirl(mode, system)
+        if abs(new - whirl) <= 1e-10 * abs(whirl):
+            return mode
+        whirl = new
+    warnings.warn(f"hysteretic damping: the whirl iteration did not converge at {speed!r} rad/s "
+                  f"(mode at {mode.frequency_hz:.6g} Hz)", RuntimeWarning, stacklevel=3)
+    return mode

@@ -1,0 +1,36 @@
+"""Tolerances and limits of the analyses, each with the reason for its value: the one home of
+every number the solvers, sweeps and classifications compare against."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+Solver = Literal["auto", "dense", "sparse"]
+Frame = Literal["fixed", "rotating"]
+#: Free DOFs up to which ``solver="auto"`` takes the dense eigensolver.
+DENSE_LIMIT = 400
+#: Relative accuracy asked of ARPACK; each root is then refined by a shift-invert step (``refine``).
+ARPACK_TOL = 1e-10
+#: Sweeps (``campbell``): modes computed in the span of the previous speed's modes are accepted
+#: when every refined root has a backward error below this (the full solve reaches ~1e-11).
+CONTINUATION_TOL = 1e-9
+#: ... and each refined root lies within this relative distance of its Ritz value.
+CONTINUATION_STEP = 1e-4
+#: Modes carried by a sweep beyond those reported (the margin that keeps the set complete).
+CONTINUATION_MARGIN = 4
+#: Shift-invert steps ``Sweep.follow`` may take to follow one root to a nearby speed.
+FOLLOW_STEPS = 6
+#: ... and stops at a step that changes the root by at most this (relative): the steps converge
+#: quadratically, so the root is then at the steps' own noise floor (~1e-11 relative, observed:
+#: further steps move it by that much in no particular direction).
+FOLLOW_TOL = 1e-10
+#: Relative amplitude (|V|^2 + |W|^2 over the largest) of the nodes that vote on the whirl.
+WHIRL_AMPLITUDE = 1e-4
+#: |Im(V conj W)| / (|V|^2 + |W|^2) below which a node's orbit is a straight line (no vote).
+WHIRL_PLANAR = 1e-6
+#: Roots with a damping ratio -Re lambda / |lambda| above this are not reported as modes: heavily
+#: overdamped roots that a circulatory term (internal damping) or the rotating frame turns slightly
+#: complex (Im lambda ~ a fraction of Omega, log decrement ~ 1e6), not vibration modes.
+MAX_DAMPING_RATIO = 0.999
+#: Log decrement below -STABILITY_TOL counts as unstable (round-off of undamped modes is ~1e-12).
+STABILITY_TOL = 1e-8
