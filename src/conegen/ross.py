@@ -216,7 +216,7 @@ def shaft_elements(rotor_or_segment: Rotor | Segment, *, first_node: int = 0) ->
     _check_damping(segments)
     out, node = [], first_node
     for segment in segments:
-        cones = segment.cones()
+        cones = Cone(*segment.radii())
         kappa = segment.shear_factors()
         n = segment.elements
         M8, K8, G8 = _conegen_matrices(cones, segment.material.E, segment.material.G, segment.material.rho,

@@ -26,7 +26,8 @@ from conegen.rotor.model import (
     Support,
     Unbalance,
 )
-from conegen.rotor.model_file import RPM, load_rotor, rotor_from_dict
+from conegen.rotor.model_file import load_rotor, rotor_from_dict
+from conegen.units import RPM
 from conegen.rotor.system import assemble
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -311,7 +312,7 @@ ERRORS = [
     ("k = 1e8\n", "speed_rpm = [0, 1000, 2000]\nk = [1e8, 2e8]\n",
      "[[bearing]] 0: k must have one value per speed_rpm (3), got 2"),
     ("k = 1e8\n", "speed_rpm = [0, 1000, 1000]\nk = 1e8\n",
-     "[[bearing]] 0: speed_rpm must be strictly increasing"),
+     "[[bearing]] 0: speeds must be finite and strictly increasing (speed_rpm in a model file)"),
     ("k = 1e8\n", "speed_rpm = []\nk = 1e8\n", "[[bearing]] 0: speed_rpm must be a non-empty array of numbers"),
     ("k = 1e8\n", 'speed_rpm = [0, "x"]\nk = 1e8\n', "[[bearing]] 0: speed_rpm must be a number, got string 'x'"),
     ("k = 1e8\n", "k = 1e8\nc = -1.0\nnode = 1\n", "invalid TOML"),  # a key defined twice

@@ -61,7 +61,9 @@ error messages, the same count as ``shaft = i`` of ``[[distributed_unbalance]]``
     ``phase``         deg: a number or [left, right] (default 0)
 
 Errors are one ``ValueError`` naming the file, the table and the key, e.g.
-``rotor.toml: [[bearing]] 1: kvv must be a number, got str 'stiff'``.
+``rotor.toml: [[bearing]] 1: kvv must be a number, got string 'stiff'``. The file's keys,
+their types and units are checked here; the values are checked once, by the model items
+(``conegen.rotor.values``), whose messages carry the file, the table and the key.
 
 ``load_rotor(path)`` reads a file, ``rotor_from_dict(data, source)`` a parsed mapping.
 """
@@ -75,11 +77,12 @@ from typing import Any
 
 import numpy as np
 
+from ..units import RPM
+from . import values
 from .model import (
-    NODE_DOFS,
     Bearing,
-    DistributedUnbalance,
     Disk,
+    DistributedUnbalance,
     PointMass,
     Rotor,
     Segment,
@@ -88,10 +91,8 @@ from .model import (
     Unbalance,
 )
 
-__all__ = ["load_rotor", "rotor_from_dict", "TOP_LEVEL_KEYS", "RPM"]
+__all__ = ["load_rotor", "rotor_from_dict", "TOP_LEVEL_KEYS"]
 
-#: rad/s per rev/min.
-from ..units import RPM
 #: The tables a model file may hold.
 TOP_LEVEL_KEYS = ("model", "materials", "shaft", "disk", "point_mass", "bearing", "seal", "support",
                   "unbalance", "distributed_unbalance")
@@ -99,23 +100,14 @@ _STIFFNESS = ("kvv", "kvw", "kwv", "kww")
 _DAMPING = ("cvv", "cvw", "cwv", "cww")
 
 
-def _kind(value: Any) -> str:
-    names = {bool: "boolean", int: "integer", float: "float", str: "string", list: "array", dict: "table"}
-    return names.get(type(value), type(value).__name__)
-
-
-def _show(value: Any) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
 class _Table:
-    """One TOML table being read: checks keys and types, and names itself in every error."""
+    """One TOML table being read: its keys (unknown and missing ones are errors), named in every
+    error. Values go to the model items unchecked: their checks are the model's (``values``)."""
 
     def __init__(self, where: str, data: Any, allowed: tuple[str, ...]) -> None:
         self.where = where
         if not isinstance(data, dict):
-            raise ValueError(f"{where}: must be a table, got {_kind(data)} {_show(data)}")
+            raise ValueError(f"{where}: must be a table, got {values.kind(data)} {values.show(data)}")
         unknown = [key for key in data if key not in allowed]
         if unknown:
             raise ValueError(f"{where}: unknown key {unknown[0]!r} (allowed: {', '.join(allowed)})")
@@ -127,140 +119,80 @@ class _Table:
     def has(self, key: str) -> bool:
         return key in self.data
 
-    def _get(self, key: str, default: Any, required: bool) -> Any:
+    def get(self, key: str, default: Any = None) -> Any:
+        return self.data.get(key, default)
+
+    def required(self, key: str) -> Any:
         if key not in self.data:
-            if required:
-                raise ValueError(f"{self.where}: missing key {key!r}")
-            return default
+            raise ValueError(f"{self.where}: missing key {key!r}")
         return self.data[key]
 
-    def number(self, key: str, default: Any = None, *, required: bool = False, value: Any = None,
-               positive: bool = False, nonnegative: bool = False) -> float | None:
-        value = self._get(key, default, required) if value is None else value
-        if value is None:
-            return None
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.error(key, f"must be a number, got {_kind(value)} {_show(value)}")
-        number = float(value)
-        if not math.isfinite(number):
-            raise self.error(key, f"must be finite, got {number!r}")
-        if positive and number <= 0:
-            raise self.error(key, f"must be > 0, got {number!r}")
-        if nonnegative and number < 0:
-            raise self.error(key, f"must be >= 0, got {number!r}")
-        return number
-
-    def integer(self, key: str, *, required: bool = True, minimum: int | None = None) -> int:
-        value = self._get(key, None, required)
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise self.error(key, f"must be an integer, got {_kind(value)} {_show(value)}")
-        if minimum is not None and value < minimum:
-            raise self.error(key, f"must be >= {minimum}, got {value!r}")
-        return value
-
-    def string(self, key: str, default: str | None = None, *, required: bool = False,
-               choices: tuple[str, ...] | None = None) -> str | None:
-        value = self._get(key, default, required)
-        if value is None:
-            return None
+    def string(self, key: str, default: str) -> str:
+        value = self.data.get(key, default)
         if not isinstance(value, str):
-            raise self.error(key, f"must be a string, got {_kind(value)} {_show(value)}")
-        if choices is not None and value not in choices:
-            raise self.error(key, f"must be one of {', '.join(map(repr, choices))}, got {value!r}")
+            raise self.error(key, f"must be a string, got {values.kind(value)} {values.show(value)}")
         return value
 
-    def pair(self, key: str, default: Any = None, *, required: bool = False, nonnegative: bool = False
-             ) -> tuple[float, float] | None:
-        """A number or [left, right]."""
-        value = self._get(key, default, required)
-        if value is None:
-            return None
-        if isinstance(value, list):
-            if len(value) != 2:
-                raise self.error(key, f"must be a number or [left, right], got an array of {len(value)} values")
-            return tuple(self.number(key, value=v, nonnegative=nonnegative) for v in value)
-        number = self.number(key, value=value, nonnegative=nonnegative)
-        return number, number
-
-    def numbers(self, key: str, *, required: bool = True) -> list[float]:
-        """A non-empty array of numbers."""
-        value = self._get(key, None, required)
+    def numbers(self, key: str) -> list[float]:
+        """A non-empty array of numbers (a table's abscissa or ordinates)."""
+        value = self.data[key]
         if not isinstance(value, list) or not value:
-            raise self.error(key, f"must be a non-empty array of numbers, got {_kind(value)} {_show(value)}")
-        return [self.number(key, value=v) for v in value]
+            raise self.error(key, f"must be a non-empty array of numbers, got {values.kind(value)} {values.show(value)}")
+        return [values.number(self.where, key, v) for v in value]
 
 
 def _array_of_tables(source: str, data: dict, key: str) -> list:
     value = data.get(key, [])
     if not isinstance(value, list) or not all(isinstance(item, dict) for item in value):
-        raise ValueError(f"{source}: {key} must be an array of tables ([[{key}]]), got {_kind(value)}")
+        raise ValueError(f"{source}: {key} must be an array of tables ([[{key}]]), got {values.kind(value)}")
     return value
 
 
-def _build(where: str, factory, *args, **kwargs):
-    """Construct a model item; its own checks (model.py) name the item by its label, or are prefixed here."""
-    try:
-        return factory(*args, **kwargs)
-    except ValueError as error:  # InvalidInputType is a ValueError too
-        message = str(error)
-        if message.startswith(where):
-            raise ValueError(message) from None
-        raise ValueError(f"{where}: {message}") from None
+def _tables(source: str, data: dict, key: str, allowed: tuple[str, ...]) -> list[_Table]:
+    return [_Table(f"{source}: [[{key}]] {i}", entry, allowed) for i, entry in enumerate(_array_of_tables(source, data, key))]
 
 
 def _materials(source: str, data: Any) -> dict[str, ShaftMaterial]:
     if data is None:
         return {}
     if not isinstance(data, dict):
-        raise ValueError(f"{source}: materials must be a table ([materials.NAME]), got {_kind(data)}")
+        raise ValueError(f"{source}: materials must be a table ([materials.NAME]), got {values.kind(data)}")
     materials = {}
     for name, entry in data.items():
         table = _Table(f"{source}: [materials.{name}]", entry, ("E", "G", "nu", "rho", "eta_v", "eta_h"))
-        E = table.number("E", required=True, positive=True)
-        rho = table.number("rho", required=True, positive=True)
-        damping = {key: table.number(key, 0.0, nonnegative=True) for key in ("eta_v", "eta_h")}
+        E, rho = table.required("E"), table.required("rho")
+        damping = {key: table.get(key, 0.0) for key in ("eta_v", "eta_h")}
         if table.has("G") == table.has("nu"):
             which = "both" if table.has("G") else "neither"
             raise ValueError(f"{table.where}: G, nu: exactly one of G and nu is needed, got {which}")
         if table.has("G"):
-            material = _build(table.where, ShaftMaterial, name, E, table.number("G", positive=True), rho, **damping)
+            materials[name] = ShaftMaterial(name, E, table.get("G"), rho, label=table.where, **damping)
         else:
-            nu = table.number("nu")
-            if not -1.0 < nu < 0.5:
-                raise table.error("nu", f"must lie in (-1, 0.5), got {nu!r}")
-            material = _build(table.where, ShaftMaterial.from_nu, name, E, nu, rho, **damping)
-        materials[name] = material
+            materials[name] = ShaftMaterial.from_nu(name, E, table.get("nu"), rho, label=table.where, **damping)
     return materials
 
 
 def _segments(source: str, data: dict, materials: dict[str, ShaftMaterial]) -> list[Segment]:
-    entries = _array_of_tables(source, data, "shaft")
-    if not entries:
+    tables = _tables(source, data, "shaft", ("length", "outer_diameter", "inner_diameter", "material", "elements",
+                                             "shear_factor", "axial_load"))
+    if not tables:
         raise ValueError(f"{source}: missing [[shaft]]: a model needs at least one shaft segment")
     segments = []
-    for i, entry in enumerate(entries):
-        where = f"{source}: [[shaft]] {i}"
-        table = _Table(where, entry, ("length", "outer_diameter", "inner_diameter", "material", "elements",
-                                      "shear_factor", "axial_load"))
-        length = table.number("length", required=True, positive=True)
-        outer = table.pair("outer_diameter", required=True, nonnegative=True)
-        inner = table.pair("inner_diameter", 0.0, nonnegative=True)
-        name = table.string("material", required=True)
+    for table in tables:
+        length, outer, elements = (table.required(key) for key in ("length", "outer_diameter", "elements"))
+        table.required("material")
+        name = table.string("material", "")
         if name not in materials:
             defined = ", ".join(map(repr, materials)) or "none"
             raise table.error("material", f"{name!r} is not defined in [materials] (defined: {defined})")
-        elements = table.integer("elements", minimum=1)
-        shear_factor = table.number("shear_factor", positive=True)
-        axial_load = table.number("axial_load", 0.0)
-        segments.append(_build(where, Segment, length, outer, inner, materials[name], elements,
-                               shear_factor, axial_load, label=where))
+        segments.append(Segment(length, outer, table.get("inner_diameter", 0.0), materials[name], elements,
+                                table.get("shear_factor"), table.get("axial_load", 0.0), label=table.where))
     return segments
 
 
 def _coefficients(table: _Table, keys: tuple[str, ...], isotropic: str, count: int | None,
                   required: bool) -> np.ndarray:
     """The 2x2 coefficient matrix (or (count, 2, 2) against speed) of the keys (vv, vw, wv, ww)."""
-    shape = (2, 2) if count is None else (count, 2, 2)
 
     def value(key: str) -> np.ndarray:
         raw = table.data[key]
@@ -269,17 +201,16 @@ def _coefficients(table: _Table, keys: tuple[str, ...], isotropic: str, count: i
                 raise table.error(key, "is an array: tabulated coefficients need speed_rpm")
             if len(raw) != count:
                 raise table.error(key, f"must have one value per speed_rpm ({count}), got {len(raw)}")
-            return np.array([table.number(key, value=v) for v in raw])
-        return np.full(count or 1, table.number(key))
+            return np.array(table.numbers(key))
+        return np.full(count or 1, values.number(table.where, key, raw))
 
-    out = np.zeros(shape)
+    out = np.zeros((2, 2) if count is None else (count, 2, 2))
     flat = out.reshape(-1, 4)
     given = [key for key in keys if table.has(key)]
     if table.has(isotropic):
         if given:
             raise table.error(isotropic, f"excludes {given[0]} (give {isotropic}, or the four terms)")
-        iso = value(isotropic)
-        flat[:, 0] = flat[:, 3] = iso
+        flat[:, 0] = flat[:, 3] = value(isotropic)
         return out
     if required:
         for key in (keys[0], keys[3]):
@@ -294,71 +225,43 @@ def _coefficients(table: _Table, keys: tuple[str, ...], isotropic: str, count: i
 def _bearings(source: str, data: dict) -> list[Bearing]:
     bearings = []
     for kind in ("bearing", "seal"):
-        for i, entry in enumerate(_array_of_tables(source, data, kind)):
-            where = f"{source}: [[{kind}]] {i}"
-            table = _Table(where, entry, ("node", "k", *_STIFFNESS, "c", *_DAMPING, "speed_rpm"))
-            node = table.integer("node")
-            speeds = None
-            if table.has("speed_rpm"):
-                rpm = table.numbers("speed_rpm")
-                if any(b <= a for a, b in zip(rpm, rpm[1:])):
-                    raise table.error("speed_rpm", f"must be strictly increasing, got {_show(rpm)}")
-                speeds = np.array(rpm) * RPM
+        for table in _tables(source, data, kind, ("node", "k", *_STIFFNESS, "c", *_DAMPING, "speed_rpm")):
+            speeds = np.array(table.numbers("speed_rpm")) * RPM if table.has("speed_rpm") else None
             count = None if speeds is None else len(speeds)
             stiffness = _coefficients(table, _STIFFNESS, "k", count, required=True)
             damping = _coefficients(table, _DAMPING, "c", count, required=False)
-            bearings.append(_build(where, Bearing, node, stiffness, damping, speeds, kind=kind, label=where))
+            bearings.append(Bearing(table.required("node"), stiffness, damping, speeds, kind=kind, label=table.where))
     return bearings
 
 
+def _degrees(value: Any) -> Any:
+    """An angle in degrees (a number or [left, right]) in radians; other values as they are (the
+    model names what is wrong with them)."""
+    if isinstance(value, list):
+        return [_degrees(v) for v in value]
+    return math.radians(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else value
+
+
 def _items(source: str, data: dict, n_segments: int) -> dict[str, list]:
-    out: dict[str, list] = {"disks": [], "point_masses": [], "supports": [], "unbalances": [],
-                            "distributed_unbalances": []}
-    for i, entry in enumerate(_array_of_tables(source, data, "disk")):
-        where = f"{source}: [[disk]] {i}"
-        table = _Table(where, entry, ("node", "mass", "polar_inertia", "diametral_inertia"))
-        node = table.integer("node")
-        values = [table.number(key, required=True, nonnegative=True)
-                  for key in ("mass", "polar_inertia", "diametral_inertia")]
-        out["disks"].append(_build(where, Disk, node, *values, label=where))
-    for i, entry in enumerate(_array_of_tables(source, data, "point_mass")):
-        where = f"{source}: [[point_mass]] {i}"
-        table = _Table(where, entry, ("node", "mass"))
-        node = table.integer("node")
-        out["point_masses"].append(_build(where, PointMass, node, table.number("mass", required=True,
-                                                                                  nonnegative=True), label=where))
-    for i, entry in enumerate(_array_of_tables(source, data, "support")):
-        where = f"{source}: [[support]] {i}"
-        table = _Table(where, entry, ("node", "fixed"))
-        node = table.integer("node")
-        fixed = table._get("fixed", None, True)
-        if (not isinstance(fixed, list) or not fixed or not all(isinstance(d, str) for d in fixed)):
-            raise table.error("fixed", f"must be a non-empty array of strings (some of {', '.join(NODE_DOFS)}), "
-                                       f"got {_kind(fixed)} {_show(fixed)}")
-        unknown = [d for d in fixed if d not in NODE_DOFS]
-        if unknown:
-            raise table.error("fixed", f"names an unknown DOF {unknown[0]!r} (allowed: {', '.join(NODE_DOFS)})")
-        if len(set(fixed)) != len(fixed):
-            raise table.error("fixed", f"names a DOF twice: {_show(fixed)}")
-        out["supports"].append(_build(where, Support, node, tuple(fixed), label=where))
-    for i, entry in enumerate(_array_of_tables(source, data, "unbalance")):
-        where = f"{source}: [[unbalance]] {i}"
-        table = _Table(where, entry, ("node", "magnitude", "phase"))
-        node = table.integer("node")
-        magnitude = table.number("magnitude", required=True, nonnegative=True)
-        phase = math.radians(table.number("phase", 0.0))
-        out["unbalances"].append(_build(where, Unbalance, node, magnitude, phase, label=where))
-    for i, entry in enumerate(_array_of_tables(source, data, "distributed_unbalance")):
-        where = f"{source}: [[distributed_unbalance]] {i}"
-        table = _Table(where, entry, ("shaft", "eccentricity", "phase"))
-        segment = table.integer("shaft", minimum=0)
-        if segment >= n_segments:
+    out: dict[str, list] = {}
+    out["disks"] = [Disk(t.required("node"), *(t.required(k) for k in ("mass", "polar_inertia", "diametral_inertia")),
+                         label=t.where) for t in _tables(source, data, "disk", ("node", "mass", "polar_inertia",
+                                                                                 "diametral_inertia"))]
+    out["point_masses"] = [PointMass(t.required("node"), t.required("mass"), label=t.where)
+                           for t in _tables(source, data, "point_mass", ("node", "mass"))]
+    out["supports"] = [Support(t.required("node"), t.required("fixed"), label=t.where)
+                       for t in _tables(source, data, "support", ("node", "fixed"))]
+    out["unbalances"] = [Unbalance(t.required("node"), t.required("magnitude"), _degrees(t.get("phase", 0.0)),
+                                   label=t.where) for t in _tables(source, data, "unbalance", ("node", "magnitude",
+                                                                                                "phase"))]
+    out["distributed_unbalances"] = []
+    for table in _tables(source, data, "distributed_unbalance", ("shaft", "eccentricity", "phase")):
+        segment = values.integer(table.where, "shaft", table.required("shaft"), minimum=0)
+        if segment >= n_segments:  # a reference to a [[shaft]] table, resolved here as material names are
             raise table.error("shaft", f"{segment} is out of range: there are {n_segments} [[shaft]] tables "
                                        f"(0..{n_segments - 1})")
-        eccentricity = table.pair("eccentricity", required=True, nonnegative=True)
-        phase = tuple(math.radians(p) for p in table.pair("phase", 0.0))
-        out["distributed_unbalances"].append(_build(where, DistributedUnbalance, segment, eccentricity, phase,
-                                                    label=where))
+        out["distributed_unbalances"].append(DistributedUnbalance(
+            segment, table.required("eccentricity"), _degrees(table.get("phase", 0.0)), label=table.where))
     return out
 
 
@@ -366,23 +269,16 @@ def rotor_from_dict(data: dict, source: str = "<dict>") -> Rotor:
     """A ``Rotor`` from a parsed model file (the schema of the module docstring); errors
     are one ``ValueError`` naming ``source``, the table and the key."""
     if not isinstance(data, dict):
-        raise ValueError(f"{source}: a model must be a table, got {_kind(data)}")
+        raise ValueError(f"{source}: a model must be a table, got {values.kind(data)}")
     unknown = [key for key in data if key not in TOP_LEVEL_KEYS]
     if unknown:
         raise ValueError(f"{source}: unknown table {unknown[0]!r} (allowed: {', '.join(TOP_LEVEL_KEYS)})")
     model = _Table(f"{source}: [model]", data.get("model", {}), ("shear", "name"))
-    shear = model.string("shear", "nodal", choices=("nodal", "condensed"))
     default_name = Path(source).stem if not source.startswith("<") else "rotor"
-    name = model.string("name", default_name)
     materials = _materials(source, data.get("materials"))
     segments = _segments(source, data, materials)
-    bearings = _bearings(source, data)
-    items = _items(source, data, len(segments))
-    try:
-        return Rotor(segments, bearings=bearings, shear=shear, name=name, **items)
-    except ValueError as error:
-        message = str(error)
-        raise ValueError(message if message.startswith(source) else f"{source}: {message}") from None
+    return Rotor(segments, bearings=_bearings(source, data), shear=model.get("shear", "nodal"),
+                 name=model.get("name", default_name), label=model.where, **_items(source, data, len(segments)))
 
 
 def load_rotor(path: str | Path) -> Rotor:

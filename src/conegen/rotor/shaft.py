@@ -1,0 +1,107 @@
+"""Shaft segments and their materials: the conical (or cylindrical) pieces of a rotor, each meshed
+into equal elements, and Cowper's shear factor of a hollow circle."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..element import InvalidInputType
+from . import values
+
+
+@dataclass(frozen=True)
+class ShaftMaterial:
+    """Elastic modulus E, shear modulus G, density rho; internal damping: viscous eta_v (s)
+    and hysteretic loss factor eta_h (Zorzi & Nelson 1977)."""
+
+    name: str
+    E: float
+    G: float
+    rho: float
+    eta_v: float = 0.0
+    eta_h: float = 0.0
+    label: str = field(default="", compare=False)
+
+    def __post_init__(self) -> None:
+        if not self.label:
+            object.__setattr__(self, "label", f"material {self.name!r}")
+        for key in ("E", "G", "rho"):
+            object.__setattr__(self, key, values.number(self.label, key, getattr(self, key), positive=True))
+        for key in ("eta_v", "eta_h"):
+            object.__setattr__(self, key, values.number(self.label, key, getattr(self, key), nonnegative=True))
+
+    @classmethod
+    def from_nu(cls, name: str, E: float, nu: float, rho: float, *, label: str = "", **damping: float
+                ) -> ShaftMaterial:
+        """The material of Poisson's ratio nu in (-1, 0.5): G = E / (2 (1 + nu))."""
+        owner = label or f"material {name!r}"
+        nu = values.number(owner, "nu", nu)
+        if not -1.0 < nu < 0.5:
+            raise ValueError(f"{owner}: nu must lie in (-1, 0.5), got {nu!r}")
+        E = values.number(owner, "E", E, positive=True)
+        return cls(name, E, E / (2.0 * (1.0 + nu)), rho, label=owner, **damping)
+
+    @property
+    def nu(self) -> float:
+        return self.E / (2.0 * self.G) - 1.0
+
+
+def hollow_circle_shear_factor(nu: float, inner_over_outer: float | np.ndarray) -> float | np.ndarray:
+    """Timoshenko shear factor of a hollow circle, Cowper (1966):
+    k = 6 (1 + nu) (1 + m^2)^2 / ((7 + 6 nu) (1 + m^2)^2 + (20 + 12 nu) m^2), m = r/R;
+    6 (1 + nu) / (7 + 6 nu) for a solid circle."""
+    m2 = np.square(inner_over_outer)
+    return 6 * (1 + nu) * (1 + m2) ** 2 / ((7 + 6 * nu) * (1 + m2) ** 2 + (20 + 12 * nu) * m2)
+
+
+@dataclass(frozen=True)
+class Segment:
+    """A shaft segment: length, outer and inner diameters at its left and right ends (linear
+    in between), material, number of equal elements, shear factor (None: Cowper's formula
+    at each element's mid-length) and constant axial load P (> 0 in tension)."""
+
+    length: float
+    outer_diameter: tuple[float, float]
+    inner_diameter: tuple[float, float]
+    material: ShaftMaterial
+    elements: int
+    shear_factor: float | None = None
+    axial_load: float = 0.0
+    label: str = "segment"
+
+    def __post_init__(self) -> None:
+        owner = self.label
+        object.__setattr__(self, "length", values.number(owner, "length", self.length, positive=True))
+        for key in ("outer_diameter", "inner_diameter"):
+            object.__setattr__(self, key, values.pair(owner, key, getattr(self, key), nonnegative=True))
+        if not isinstance(self.material, ShaftMaterial):
+            raise InvalidInputType(f"{owner}: material must be a ShaftMaterial, got {values.kind(self.material)}")
+        object.__setattr__(self, "elements", values.integer(owner, "elements", self.elements, minimum=1))
+        if self.shear_factor is not None:
+            object.__setattr__(self, "shear_factor",
+                               values.number(owner, "shear_factor", self.shear_factor, positive=True))
+        object.__setattr__(self, "axial_load", values.number(owner, "axial_load", self.axial_load))
+        for end, (inner, outer) in zip(("left", "right"), zip(self.inner_diameter, self.outer_diameter)):
+            if not (inner < outer or inner == outer == 0.0):
+                raise ValueError(f"{owner}: inner_diameter ({inner!r}) must be below outer_diameter "
+                                 f"({outer!r}) at the {end} end")
+        if self.outer_diameter == (0.0, 0.0):
+            raise ValueError(f"{owner}: outer_diameter is zero at both ends")
+
+    def radii(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The segment's elements as (ri, Ri, rj, Rj, length) arrays (radii linear along the
+        segment): what ``Rotor.cones`` concatenates into one ``Cone``."""
+        xi = np.linspace(0.0, 1.0, self.elements + 1)
+        outer = (self.outer_diameter[0] + (self.outer_diameter[1] - self.outer_diameter[0]) * xi) / 2
+        inner = (self.inner_diameter[0] + (self.inner_diameter[1] - self.inner_diameter[0]) * xi) / 2
+        return inner[:-1], outer[:-1], inner[1:], outer[1:], np.full(self.elements, self.length / self.elements)
+
+    def shear_factors(self) -> np.ndarray:
+        if self.shear_factor is not None:
+            return np.full(self.elements, self.shear_factor)
+        xi = (np.arange(self.elements) + 0.5) / self.elements
+        outer = self.outer_diameter[0] + (self.outer_diameter[1] - self.outer_diameter[0]) * xi
+        inner = self.inner_diameter[0] + (self.inner_diameter[1] - self.inner_diameter[0]) * xi
+        return hollow_circle_shear_factor(self.material.nu, np.where(outer > 0, inner / np.where(outer > 0, outer, 1), 0))
