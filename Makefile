@@ -66,6 +66,7 @@ report: $(MAIN)
 
 test: $(STAMP)
 	$(PY) -m derive check
+	$(VENV)/bin/lint-imports --no-cache
 	$(PY) -m pytest -q -p no:cacheprovider
 
 bench: $(STAMP)
