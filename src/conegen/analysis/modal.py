@@ -46,8 +46,9 @@ def modes(system: RotorSystem, speed: float, k: int = 12, *, solver: Solver = "a
           frame: Frame = "fixed") -> ModalResult:
     """The lowest ``k`` underdamped modes at spin speed ``speed`` (rad/s), ascending damped
     frequency, from the fixed-frame (``system.fixed_frame``) or rotating-frame
-    (``system.rotating_frame``) equations; the eigenproblem, solvers, whirl and the
-    hysteretic iteration are in the module docstring. ``solver="auto"``: dense up to
+    (``system.rotating_frame``) equations; the eigenproblem and solvers are described in
+    ``conegen.analysis.eigen``, the whirl in ``conegen.analysis.shapes``, the hysteretic iteration
+    in this module's docstring. ``solver="auto"``: dense up to
     ``DENSE_LIMIT`` free DOFs, sparse shift-invert above."""
     if k < 1:
         raise ValueError(f"k: must be >= 1 ({k!r})")

@@ -1,4 +1,4 @@
-"""Export of the assembled matrices of a rotor (``conegen.system.RotorSystem``).
+"""Export of the assembled matrices of a rotor (``conegen.rotor.system.RotorSystem``).
 
 Full DOF set (supports not removed; ``free.csv`` lists the free DOFs), sparse:
 

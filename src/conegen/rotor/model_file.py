@@ -1,4 +1,4 @@
-"""Rotor model files: a ``Rotor`` (``conegen.model``) from TOML. This docstring is the schema.
+"""Rotor model files: a ``Rotor`` (``conegen.rotor.model``) from TOML. This docstring is the schema.
 
 SI units throughout (m, kg, N, Pa, s), except the two human-facing quantities: phases
 are in degrees and tabulated bearing speeds in rev/min (``speed_rpm``). Every key not

@@ -73,7 +73,7 @@ class Pencil:
     data array on its ``Pattern``), and its factorisation at a chosen s: LAPACK's banded LU with
     partial pivoting (gbtrf / gbtrs) when the DOF order is banded (node by node along a shaft:
     half-bandwidth 7 condensed, 13 nodal; ``Band``), SuperLU otherwise. The first-order pencil
-    A - s B of the module docstring reduces to it: (A - s B) [z1; z2] = [b1; b2] is
+    A - s B (``conegen.analysis.eigen``) reduces to it: (A - s B) [z1; z2] = [b1; b2] is
     P(s) z1 = -b2 - (C + s M) b1, z2 = b1 + s z1 -- n unknowns instead of 2n."""
 
     def __init__(self, patterns: tuple[Pattern, Pattern, Pattern], data: tuple[np.ndarray, ...], band: Band,
