@@ -8,7 +8,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from .emit import differences, render, write_tree
+from .emit import render
+from .representation import build_all
+from .write import differences, write_tree
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -24,7 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     start = time.perf_counter()
-    files = render()
+    files = render(build_all())
     if args.command == "generate":
         write_tree(files, args.out)
         print(f"generated {len(files)} files in {args.out} ({time.perf_counter() - start:.1f} s)")

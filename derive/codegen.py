@@ -25,13 +25,16 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.numpy import NumPyPrinter
 
-from .representation import ElementMatrix, build_all
+from .energy import CONSTANT_INPUTS
+from .representation import ElementMatrix
 
 # Kernel inputs, in the order of every kernel signature.
 ri, Ri, rj, Rj, length = sp.symbols("ri Ri rj Rj length", real=True)
 E, G_shear, rho, kappa, P = sp.symbols("E G rho kappa P", real=True)
 e_i, e_j, f_i, f_j = sp.symbols("e_i e_j f_i f_j", real=True)
 GEOMETRY = (ri, Ri, rj, Rj, length)
+#: Every kernel input by name (the names of ``energy.Term.kernel_inputs``).
+INPUT_SYMBOLS = {s.name: s for s in (*GEOMETRY, E, G_shear, kappa, rho, P, e_i, e_j, f_i, f_j)}
 
 AREA = sp.symbols("A0:3", real=True)
 INERTIA = sp.symbols("J0:5", real=True)
@@ -83,15 +86,11 @@ def check_section_moments() -> None:
     assert sp.expand(inertia - sp.pi * (R**4 - r**4) / 4) == 0
 
 
-_CONSTANTS = {"mu*A_i": rho, "mu*I_i": rho, "E*I_i": E, "k*G*A_i": kappa * G_shear,
-              "P": P, "Omega^2*mu*A_i": rho}
-_ECCENTRICITY = {"e_i": e_i, "e_j": e_j, "f_i": f_i, "f_j": f_j}
-
 
 @dataclass(frozen=True)
 class Kernel:
     name: str  # artifact name, e.g. "MT"
-    function: str  # e.g. "translational_mass"
+    function: str  # e.g. "translational_mass" (energy.Term.function)
     title: str
     inputs: tuple[sp.Symbol, ...]
     temporaries: list[tuple[sp.Symbol, sp.Expr]]
@@ -101,22 +100,13 @@ class Kernel:
     is_vector: bool
 
 
-FUNCTION_NAMES = {
-    "MT": "translational_mass", "MR": "rotatory_mass", "G": "gyroscopic",
-    "MTC": "translational_coriolis",
-    "KB": "bending_stiffness", "KS": "shear_stiffness", "KA": "axial_load_stiffness",
-    "KCB": "circulation_bending", "KCS": "circulation_shear",
-    "Qc": "unbalance_cosine", "Qs": "unbalance_sine",
-}
-
-
 def _group_value(matrix: ElementMatrix, coefficients, l_power: int) -> sp.Expr:
     term = matrix.term
-    constant = _CONSTANTS[term.constant]
+    constant = sp.Mul(*(INPUT_SYMBOLS[name] for name in CONSTANT_INPUTS[term.factor]))
     section = ((sp.Integer(1),) if not matrix.section_parameters else
                (AREA if len(matrix.section_parameters) == 2 else INERTIA))
     if matrix.eccentricities:
-        basis = [_ECCENTRICITY[str(e)] * s for e in matrix.eccentricities for s in section]
+        basis = [INPUT_SYMBOLS[str(e)] * s for e in matrix.eccentricities for s in section]
     else:
         basis = list(section)
     polynomial = sp.Add(*[int(c) * b for c, b in zip(coefficients, basis)])
@@ -125,14 +115,17 @@ def _group_value(matrix: ElementMatrix, coefficients, l_power: int) -> sp.Expr:
 
 
 def _inputs(matrix: ElementMatrix, expressions: list[sp.Expr]) -> tuple[sp.Symbol, ...]:
+    """The term's declared kernel inputs, checked against the symbols the values use."""
+    declared = tuple(INPUT_SYMBOLS[name] for name in matrix.term.kernel_inputs)
     used = set().union(*(e.free_symbols for e in expressions))
-    moments_used = used & set(AREA + INERTIA)
-    geometry = GEOMETRY if moments_used else (length,)
-    others = [s for s in (E, G_shear, kappa, rho, P, e_i, e_j, f_i, f_j) if s in used]
-    return (*geometry, *others)
+    if used & set(AREA + INERTIA):
+        used = (used - set(AREA + INERTIA)) | set(GEOMETRY)
+    assert used == set(declared), (matrix.name, sorted(map(str, used)), declared)
+    return declared
 
 
 def kernel(matrix: ElementMatrix) -> Kernel:
+    """The kernel of one matrix: its group values after CSE, and where each goes."""
     values = [_group_value(matrix, g.entry.coefficients, g.entry.l_power) for g in matrix.groups]
     temporaries, reduced = sp.cse(values, symbols=sp.numbered_symbols("x"), order="canonical")
     positions = []
@@ -144,13 +137,13 @@ def kernel(matrix: ElementMatrix) -> Kernel:
             if symmetric is not None and r != c:
                 positions.append((c, r, index, member.sign * symmetric))
     positions.sort()
-    return Kernel(matrix.name, FUNCTION_NAMES[matrix.name], matrix.term.title,
+    return Kernel(matrix.name, matrix.term.function, matrix.term.title,
                   _inputs(matrix, values), temporaries, reduced, positions,
                   matrix.term.is_vector)
 
 
-def kernels() -> list[Kernel]:
-    return [kernel(m) for m in build_all()]
+def kernels(ir: tuple[ElementMatrix, ...]) -> list[Kernel]:
+    return [kernel(m) for m in ir]
 
 
 class _NumPy(NumPyPrinter):
@@ -204,10 +197,10 @@ def _template_kernel(k: Kernel) -> dict:
     }
 
 
-def context() -> dict:
-    """Template context of the kernel artifacts."""
+def context(ir: tuple[ElementMatrix, ...]) -> dict:
+    """Template context of the kernel artifacts, from the representation ``ir``."""
     return {
-        "kernels": [_template_kernel(k) for k in kernels()],
+        "kernels": [_template_kernel(k) for k in kernels(ir)],
         "moments": section_moments(),
         "area": [str(s) for s in AREA],
         "inertia": [str(s) for s in INERTIA],

@@ -1,33 +1,24 @@
-"""Code generation and formatting: render the representation into generated/.
+"""Code generation and formatting: render the representation into the files of generated/.
 
-Templates (``derive/templates/<artifact>.<ext>.jinja``) only lay out structure;
-the numbers come from ``representation`` and the math strings from SymPy's
-printers. The Jinja environment is strict (undefined names are errors).
-
-Writing is atomic for the whole folder: every file is rendered into a staging
-folder beside the target, which is then exchanged with the target in one
-``renameat2(RENAME_EXCHANGE)`` call (Linux), or, where that call is missing,
-renamed in two steps that ``recover`` undoes after an interruption. An
-interrupted run leaves the previous generated/ intact.
+``render(ir)`` takes the representation (``representation.build_all()``, built once)
+and returns every artifact as bytes; ``write`` puts them on disk. Templates
+(``derive/templates/<artifact>.<ext>.jinja``, prose in ``templates/partials/``) only
+lay out structure; the numbers come from ``representation``, the kernels from
+``codegen`` and the math strings from SymPy's printers. The Jinja environment is
+strict (undefined names are errors). Nothing here reads a docstring.
 """
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
-import errno
-import filecmp
 import json
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import jinja2
 import sympy as sp
 
-from . import codegen, energy, kinematics, section
-from .representation import ElementMatrix, build_all
+from . import codegen, kinematics, section
+from .energy import CONSTANT_INPUTS
+from .representation import ElementMatrix
 
 TEMPLATES = Path(__file__).with_name("templates")
 #: Every artifact: output name -> template name.
@@ -158,6 +149,9 @@ def _matrix_context(matrix: ElementMatrix) -> dict:
             for g in matrix.groups
         ],
         "worked": _worked_example(matrix),
+        "kernel": {"function": term.function, "inputs": list(term.kernel_inputs),
+                   "shape": list(term.shape), "constant_inputs": list(CONSTANT_INPUTS[term.factor]),
+                   "magnitude_factors": list(term.magnitude_factors)},
     }
 
 
@@ -179,14 +173,12 @@ def _worked_example(matrix: ElementMatrix) -> dict:
     }
 
 
-def context() -> dict:
-    matrices = build_all()
+def context(ir: tuple[ElementMatrix, ...]) -> dict:
+    """Template context of the tables and the derivation log, from the representation ``ir``."""
     shape_functions = {}
     for name, expr in kinematics.SHAPE_FUNCTIONS.items():
         shape_functions[name] = {"expr": sp.sstr(expr), "tex": sp.latex(expr)}
     return {
-        "energy_doc": energy.__doc__.strip(),
-        "kinematics_doc": kinematics.__doc__.strip(),
         "dofs": [{"index": d.index, "name": d.name, "description": d.description}
                  for d in kinematics.DOFS],
         "shape_functions": shape_functions,
@@ -199,14 +191,14 @@ def context() -> dict:
                     for name, expr in {"A_i": section.A_left, "I_i": section.I_left,
                                        **section.SECTION_COEFFICIENTS}.items()},
         "quarter_turn": [[int(x) for x in kinematics.N_PAIR.row(r)] for r in range(2)],
-        "matrices": [_matrix_context(m) for m in matrices],
+        "matrices": [_matrix_context(m) for m in ir],
     }
 
 
-def render() -> dict[str, bytes]:
-    """Every generated file, by name, as bytes."""
+def render(ir: tuple[ElementMatrix, ...]) -> dict[str, bytes]:
+    """Every generated file, by name, as bytes, from the representation ``ir``."""
     env = environment()
-    ctx = {**context(), **codegen.context()}
+    ctx = {**context(ir), **codegen.context(ir)}
     files = {}
     for output, template in ARTIFACTS.items():
         text = env.get_template(template).render(template=template, **ctx)
@@ -214,71 +206,4 @@ def render() -> dict[str, bytes]:
     return files
 
 
-# ---------------------------------------------------------------- writing
-
-
-def _exchange(a: Path, b: Path) -> bool:
-    """Atomically swap two paths (Linux renameat2). False where unsupported."""
-    libc_name = ctypes.util.find_library("c")
-    if libc_name is None:
-        return False
-    libc = ctypes.CDLL(libc_name, use_errno=True)
-    if not hasattr(libc, "renameat2"):
-        return False
-    at_fdcwd, rename_exchange = -100, 2
-    result = libc.renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange)
-    if result == 0:
-        return True
-    err = ctypes.get_errno()
-    if err in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP):
-        return False
-    raise OSError(err, os.strerror(err), str(a))
-
-
-def recover(target: Path) -> None:
-    """Undo an interrupted two-step swap: restore the previous folder if target is gone."""
-    previous = sorted(target.parent.glob(f"{target.name}.previous-*"))
-    if not target.exists() and previous:
-        previous[-1].rename(target)
-    for leftover in [*target.parent.glob(f"{target.name}.staging-*"),
-                     *target.parent.glob(f"{target.name}.previous-*")]:
-        shutil.rmtree(leftover, ignore_errors=True)
-
-
-def write_tree(files: dict[str, bytes], target: Path) -> None:
-    """Replace the folder ``target`` by exactly ``files``, atomically."""
-    target = target.resolve()
-    recover(target)
-    staging = Path(tempfile.mkdtemp(prefix=f"{target.name}.staging-", dir=target.parent))
-    try:
-        for name, data in sorted(files.items()):
-            path = staging / name
-            with open(path, "wb") as handle:
-                handle.write(data)
-                handle.flush()
-                os.fsync(handle.fileno())
-        if not target.exists():
-            staging.rename(target)
-            return
-        if _exchange(staging, target):
-            shutil.rmtree(staging)
-            return
-        previous = target.with_name(f"{target.name}.previous-{os.getpid()}")
-        target.rename(previous)
-        staging.rename(target)
-        shutil.rmtree(previous)
-    finally:
-        if staging.exists():
-            shutil.rmtree(staging, ignore_errors=True)
-
-
-def differences(left: Path, right: Path) -> list[str]:
-    """Names of files that differ, or exist in only one of two folders."""
-    names = sorted({p.name for p in left.iterdir() if p.is_file()} |
-                   {p.name for p in right.iterdir() if p.is_file()})
-    return [n for n in names
-            if not ((left / n).is_file() and (right / n).is_file()
-                    and filecmp.cmp(left / n, right / n, shallow=False))]
-
-
-__all__ = ["ARTIFACTS", "context", "differences", "recover", "render", "write_tree"]
+__all__ = ["ARTIFACTS", "context", "render"]

@@ -1,35 +1,9 @@
-"""Degrees of freedom and shape functions, eqs (6)-(8) and the appendix.
+"""Degrees of freedom and shape functions, eqs (6)-(8) and the appendix (analysis stage).
 
-Kinematics of Thomas, Wilson & Wilson (J. Sound Vib. 31, 1973, 315-330): at each
-end two translations, two rotations and two shear coordinates, 12 in all. The
-translation is the cubic Hermite interpolant of the end translations and the end
-*slopes*, a slope being rotation and shear together; the shear coordinates are
-interpolated linearly; the rotation is the slope less the shear. The shear strain
-is then exactly the linear field chi q, and the rotation field has the
-quadratic phi4 = 3 xi - 3 xi^2 in its shear columns, as the appendix prints.
-
-The layout and signs below are the ones that explain the most printed entries of
-the appendix (``conegen audit`` scores the alternatives). Fixed frame XYZ, X on
-the undeformed axis (Nelson 1980 conventions):
-
-====  ==========  ==========================================================
- q    name        meaning
-====  ==========  ==========================================================
- 1    v_i         translation along Y, left end (s = 0)
- 2    w_i         translation along Z, left end
- 3    B_i         rotation about Y, left end (B = -dw/ds without shear)
- 4    Gamma_i     rotation about Z, left end (Gamma = dv/ds without shear)
- 5-8  ..._j       the same at the right end (s = l)
- 9    beta_i      shear coordinate of the XY plane, left end: Gamma - dv/ds
-10    gamma_i     shear coordinate of the XZ plane, left end: -(B + dw/ds)
-11    beta_j      as 9, right end
-12    gamma_j     as 10, right end
-====  ==========  ==========================================================
-
-so that the engineering shear strains are gamma_xy = dv/ds - Gamma = -chi_1 q and
-gamma_xz = dw/ds + B = -chi_2 q. The pairs (1,2), (3,4), (9,10), ... turn like
-vectors under a rotation about X: each block of the paper's [N] = [[0,-1],[1,0]]
-acting on a pair is a quarter turn of the cross-section.
+The 12 coordinates of Thomas, Wilson & Wilson (1973), their layout and signs (the
+ones that explain the most printed entries of the appendix), and the shape-function
+rows psi, phi, chi. The layout is explained in ``templates/partials/kinematics.md.jinja``
+(rendered into ``generated/derivation.md``); ``check_kinematics`` asserts it.
 """
 
 from __future__ import annotations

@@ -27,7 +27,7 @@ from . import energy
 from .energy import Term
 from .kinematics import N_DOF
 from .moments import element_integrals, integrand_degree, to_matrix
-from .section import AREA_COEFFICIENTS, INERTIA_COEFFICIENTS, area_shape, inertia_shape
+from .section import AREA_COEFFICIENTS, INERTIA_COEFFICIENTS
 
 
 @dataclass(frozen=True)
@@ -52,11 +52,7 @@ class Group:
 
 
 def _section_parameters(term: Term) -> tuple[sp.Symbol, ...]:
-    if term.weight == area_shape:
-        return AREA_COEFFICIENTS
-    if term.weight == inertia_shape:
-        return INERTIA_COEFFICIENTS
-    return ()
+    return {"area": AREA_COEFFICIENTS, "inertia": INERTIA_COEFFICIENTS}.get(term.section, ())
 
 
 class ElementMatrix:

@@ -3,42 +3,14 @@
 
 Every function takes 1-D float64 arrays of one length n (validated by
 ``conegen.element``) and returns (n, 12, 12) matrices or (n, 12) vectors in the
-paper's DOF order. Entries equal up to sign are computed once; the section
-moments A_m, J_m (A(xi) = sum A_m xi^m, I(xi) = sum J_m xi^m) are shared.
-Qc and Qs are per unit Omega^2.
+paper's DOF order (each matrix's function name and inputs: coefficients.json,
+"kernel"). Entries equal up to sign are computed once; the section moments A_m,
+J_m (A(xi) = sum A_m xi^m, I(xi) = sum J_m xi^m) are shared. Qc and Qs are per
+unit Omega^2.
 """
 
 import numpy as np
 from numpy import greater_equal, pi, where
-
-#: Artifact name -> kernel function name.
-KERNELS = {
-    "MT": "translational_mass",
-    "MR": "rotatory_mass",
-    "G": "gyroscopic",
-    "MTC": "translational_coriolis",
-    "KB": "bending_stiffness",
-    "KS": "shear_stiffness",
-    "KA": "axial_load_stiffness",
-    "KCB": "circulation_bending",
-    "KCS": "circulation_shear",
-    "Qc": "unbalance_cosine",
-    "Qs": "unbalance_sine",
-}
-#: Artifact name -> input names, in signature order.
-INPUTS = {
-    "MT": ["ri", "Ri", "rj", "Rj", "length", "rho"],
-    "MR": ["ri", "Ri", "rj", "Rj", "length", "rho"],
-    "G": ["ri", "Ri", "rj", "Rj", "length", "rho"],
-    "MTC": ["ri", "Ri", "rj", "Rj", "length", "rho"],
-    "KB": ["ri", "Ri", "rj", "Rj", "length", "E"],
-    "KS": ["ri", "Ri", "rj", "Rj", "length", "G", "kappa"],
-    "KA": ["length", "P"],
-    "KCB": ["ri", "Ri", "rj", "Rj", "length", "E"],
-    "KCS": ["ri", "Ri", "rj", "Rj", "length", "G", "kappa"],
-    "Qc": ["ri", "Ri", "rj", "Rj", "length", "rho", "e_i", "e_j", "f_i", "f_j"],
-    "Qs": ["ri", "Ri", "rj", "Rj", "length", "rho", "e_i", "e_j", "f_i", "f_j"],
-}
 
 
 def section_moments(ri, Ri, rj, Rj):
