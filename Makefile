@@ -14,10 +14,12 @@ STAMP  := $(VENV)/.installed-stamp
 COMPILE = $(PY) -m compileall -q src generated
 REPORT := build/report
 CACHE  := build/cache
-# The verification `make` runs: every kernel (NumPy, C) against exact rational evaluation of the
-# symbolic matrices and against independent quadrature, and the cylinder / Euler-Bernoulli limits
-# (the comparisons with ROSS, a test dependency, run in `make test`).
-VERIFY_TESTS = tests/test_kernels.py tests/test_quadrature.py tests/test_limits.py
+# The verification `make` runs: the tests marked `verification` (every kernel, NumPy and C, against
+# exact rational evaluation of the symbolic matrices and against independent quadrature, and the
+# cylinder / Euler-Bernoulli limits), without those marked `ross` (ROSS is a test dependency: they
+# run in `make test`). They live in tests/element/, the folder collected (the environment of
+# `make` has no ROSS, which other folders' tests import).
+VERIFY_TESTS = tests/element
 # The derivation's build-time requirements, from pyproject.toml's "derive" extra.
 DERIVE_REQUIREMENTS = $(shell $(PYTHON) -c "import tomllib; print(' '.join(repr(r) for r in tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['derive']))")
 
@@ -57,7 +59,7 @@ audit: $(MAIN)
 
 verify: $(MAIN)
 	$(PY) -m derive check
-	$(PY) -m pytest -q -p no:cacheprovider -m "not ross" $(VERIFY_TESTS)
+	$(PY) -m pytest -q -p no:cacheprovider -m "verification and not ross" $(VERIFY_TESTS)
 
 # The paper's three examples and the audit: build/report/ (report.md, report.html, results.json,
 # figures). The elasticity solves are cached in $(CACHE); `make report RECOMPUTE=1` redoes them.

@@ -27,9 +27,12 @@ from functools import lru_cache
 
 import numpy as np
 
+from conegen.element import MATRIX_NAMES, VECTOR_NAMES
+
 N_GAUSS = 5
 BLOCK = 2048
-NAMES = ("MT", "MR", "G", "MTC", "KB", "KS", "KA", "KCB", "KCS", "Qc", "Qs")
+#: Every generated matrix and vector (the quadrature below has an integral for each).
+NAMES = MATRIX_NAMES + VECTOR_NAMES
 
 
 @lru_cache(maxsize=None)

@@ -1,13 +1,14 @@
 """conegen benchmarks, one process: ``python -m bench.run`` (or ``python bench/run.py``).
 
 Per N (random tapered hollow geometries, seed 0) and per element, medians over
-``--repeats`` (>= 5) timeit-style runs of the full set MT, MR, G, KB, KS, KA,
-KCB, KCS, Qc, Qs: conegen NumPy, conegen C (and its raw ``call_batches``),
+``--repeats`` (>= 5) timeit-style runs of the full set (every generated matrix
+and vector, ``conegen.element.MATRIX_NAMES`` and ``VECTOR_NAMES``): conegen
+NumPy, conegen C (and its raw ``call_batches``),
 the vectorized Gauss-Legendre quadrature (bench/quadrature.py), per-element
 sympy.lambdify of ``ElementMatrix.exact`` (N <= 1e3), ROSS ShaftElement
 construction + M + K + G (N <= 100), and the memory-bandwidth bound (a copy of
-N*(9*144 + 2*12) doubles into a fresh array). Then the peak memory of the
-streaming assembly (conegen.assembly) of KB. Single-threaded NumPy code: the
+the full set's N*(144 per matrix + 12 per vector) doubles into a fresh array).
+Then the peak memory of the streaming assembly (bench/chain.py) of KB. Single-threaded NumPy code: the
 OPENBLAS/OMP thread variables are irrelevant (no BLAS call is timed) and are
 left as they are.
 """
@@ -31,15 +32,13 @@ for p in (str(ROOT), str(ROOT / "tests")):
         sys.path.insert(0, p)
 
 from conegen import Cone, Material, element_matrices  # noqa: E402
-from conegen import backend as c_backend  # noqa: E402
-from conegen.assembly import assemble_chain  # noqa: E402
-from conegen.generated import kernels  # noqa: E402
+from conegen.element import VECTOR_NAMES, c_backend, load_tables  # noqa: E402
 
+from bench.chain import assemble_chain  # noqa: E402
 from bench.quadrature import NAMES, quadrature_matrices  # noqa: E402
 
 E, G_SHEAR, RHO, KAPPA, LOAD = 2.11e11, 8.12e10, 7810.0, 0.85, -3.7e4
-VECTORS = ("Qc", "Qs")
-OUT_DOUBLES = sum(12 if k in VECTORS else 144 for k in NAMES)  # per element, the full set
+OUT_DOUBLES = sum(load_tables()[k].size for k in NAMES)  # per element, the full set
 try:
     import ross  # noqa: F401
     HAVE_ROSS = True
@@ -84,11 +83,8 @@ def make_methods(g, material):
               "e_i": ecc[0], "e_j": ecc[1], "f_i": ecc[2], "f_j": ecc[3]}
     values = {k: np.ascontiguousarray(v) for k, v in values.items()}
 
-    batches = {k: (kernels.KERNELS[k], kernels.INPUTS[k], 12 if k in ("Qc", "Qs") else 144)
-               for k in NAMES}
-
     def raw():
-        return c_backend.call_batches(batches, values)
+        return c_backend.call_batches(NAMES, values)
 
     methods["c_raw"] = raw
     methods["quadrature"] = lambda: quadrature_matrices(ri, Ri, rj, Rj, length, RHO, E, G_SHEAR,
@@ -308,7 +304,7 @@ def main(argv=None):
         print(f"  measured N = {n:.0e} ({time.perf_counter() - start:.0f} s so far)", file=sys.stderr)
 
     # ---- report
-    print(f"## Time per element (full set: {len(NAMES) - len(VECTORS)} matrices + {len(VECTORS)} vectors), median of "
+    print(f"## Time per element (full set: {len(NAMES) - len(VECTOR_NAMES)} matrices + {len(VECTOR_NAMES)} vectors), median of "
           f"{args.repeats}\n")
     print("| N | NumPy | C | C raw call_batches | quadrature | lambdify | ROSS (M,K,G) | bandwidth bound "
           "| NumPy vs quad | NumPy vs ROSS | C / bound |")

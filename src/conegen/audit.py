@@ -42,7 +42,7 @@ from fractions import Fraction
 from functools import cache
 from importlib import resources
 
-from .coefficients import ElementTable, ExactEntry, load_tables, raw_tables
+from .element.coefficients import ElementTable, ExactEntry, load_tables, raw_tables
 
 N_DOF = 12
 STATUSES = ("exact", "ocr-corrected", "illegible", "systematic", "misprint", "mismatch")

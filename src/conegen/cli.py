@@ -22,7 +22,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from . import __version__
-from .backend import BackendUnavailable
+from .element import BackendUnavailable
 from .element import Cone, Material, element_matrices
 from .files import write_atomic
 from .plots import PlotUnavailable

@@ -24,7 +24,7 @@ from typing import Literal
 import numpy as np
 
 from .element import Cone, Material
-from .inputs import InvalidInputType
+from .element import InvalidInputType
 
 ShearForm = Literal["nodal", "condensed"]
 #: Lateral DOFs of a node, in order: translations v, w and rotations B, Gamma (the element's).

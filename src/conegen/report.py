@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from .audit import STATUSES
-from .coefficients import load_tables, raw_tables
+from .element.coefficients import load_tables, raw_tables
 
 
 def _cell(text: str) -> str:

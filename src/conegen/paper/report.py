@@ -105,7 +105,7 @@ def results_json(results: dict) -> dict:
     stepped_default["lengths"] = [json.loads(r.to_json()) for r in results["stepped"]]
     elastic = [r.to_json() for r in results["elasticity"]]
     audit = results["audit"]
-    from ..coefficients import load_tables
+    from ..element.coefficients import load_tables
 
     generated = [{"matrix": name, "title": table.title, "constant": table.constant, "l_power": table.l_power,
                   "denominator": table.denominator, "nonzero_entries": len(table.entries)}

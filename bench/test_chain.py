@@ -1,4 +1,4 @@
-"""Streaming chain assembly (conegen.assembly) against a dense hand assembly."""
+"""Streaming chain assembly (bench.chain) against a dense hand assembly."""
 
 from __future__ import annotations
 
@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 import scipy.sparse as sps
 
+from bench.chain import LOCAL_TO_GLOBAL_OFFSET, assemble_chain, element_pattern
 from conegen import Cone, Material, element_matrices
-from conegen.assembly import LOCAL_TO_GLOBAL_OFFSET, assemble_chain, element_pattern
+from conegen.element import DERIVED, MATRIX_NAMES, InvalidInputType
 
 MATERIAL = Material(2.11e11, 8.12e10, 7810.0, 0.85)
-NAMES = ("MT", "MR", "G", "KB", "KS", "KA", "KCB", "KCS", "KC")
+NAMES = MATRIX_NAMES + tuple(DERIVED)
 LOAD = -3.7e4
 
 
@@ -133,8 +134,6 @@ def test_bad_input():
 
 
 def test_bad_arguments_are_clean_errors():
-    from conegen.element import InvalidInputType
-
     with pytest.raises(InvalidInputType, match="names: expected a tuple"):
         assemble_chain(_cones(2), MATERIAL, names="KB")
     with pytest.raises(InvalidInputType, match="names: expected matrix names"):

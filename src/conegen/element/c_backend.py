@@ -45,7 +45,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .generated import kernels as numpy_kernels
+from ..generated import kernels as numpy_kernels
+from .coefficients import load_tables
 
 if TYPE_CHECKING:
     import cffi
@@ -64,7 +65,8 @@ PROBE = {"ri": [0.011, 0.0], "Ri": [0.031, 0.04], "rj": [0.004, 0.0], "Rj": [0.0
          "rho": [7850.0, 2700.0], "kappa": [0.8, 0.9], "P": [1.3e3, -4.0e2],
          "e_i": [1e-4, -3e-5], "e_j": [-2e-4, 5e-5], "f_i": [3e-5, 2e-4], "f_j": [1.5e-4, -1e-4]}
 
-_PACKAGE = os.path.dirname(os.path.abspath(__file__)) + os.sep
+#: The conegen package folder: ``warn_fallback`` points at the first caller outside it.
+_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__))) + os.sep
 _TMP_NAME = re.compile(r"tmp-(\d+)-")
 _lock = threading.Lock()
 _outcome: tuple[Any, Any] | BackendUnavailable | None = None
@@ -124,31 +126,33 @@ def warn_fallback(error: BackendUnavailable) -> None:
                   RuntimeWarning, stacklevel=level)
 
 
-def call_batches(kernels: dict[str, tuple[str, list[str], int]],
-                 values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Run conegen_<function>_batch for each named kernel over shared inputs.
+def call_batches(names: tuple[str, ...], values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Run conegen_<function>_batch for each named matrix over shared inputs.
 
-    ``kernels`` maps a name to (C function stem, input names, output size 12 or
-    144); ``values`` holds contiguous float64 inputs of one length n, converted
-    to C pointers once. Raises FloatingPointError(message, k) for the first
-    element k with a non-finite entry (as the NumPy kernels do).
+    Function, inputs and output shape of each are the generated metadata
+    (``load_tables()[name]``); ``values`` holds float64 inputs of one length n, by
+    input name, converted to C pointers once. Returns (n, *shape) arrays. Raises
+    FloatingPointError(message, k) for the first element k with a non-finite
+    entry (as the NumPy kernels do).
     """
     ffi, lib = library()
-    return _run_batches(ffi, lib, kernels, values)
+    return _run_batches(ffi, lib, names, values)
 
 
-def _run_batches(ffi, lib, batches, values):
+def _run_batches(ffi, lib, names: tuple[str, ...], values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     n = next(iter(values.values())).shape[0]
     arrays = {k: np.ascontiguousarray(v, dtype=np.float64) for k, v in values.items()}
     pointers = {k: ffi.cast("const double *", ffi.from_buffer(a)) for k, a in arrays.items()}
+    tables = load_tables()
     out = {}
-    for name, (function, inputs, size) in batches.items():
-        result = np.empty((n, size))
-        first_bad = getattr(lib, f"conegen_{function}_batch")(
-            n, *[pointers[k] for k in inputs], ffi.cast("double *", ffi.from_buffer(result)))
+    for name in names:
+        table = tables[name]
+        result = np.empty((n, *table.shape))
+        first_bad = getattr(lib, f"conegen_{table.function}_batch")(
+            n, *[pointers[k] for k in table.inputs], ffi.cast("double *", ffi.from_buffer(result)))
         if first_bad != n:
             raise FloatingPointError(f"{name} not finite", int(first_bad))
-        out[name] = result.reshape((n, 12) if size == 12 else (n, 12, 12))
+        out[name] = result
     return out
 
 
@@ -239,19 +243,18 @@ def _probe(ffi, lib) -> None:
     """Every batch kernel on the probe elements against the NumPy kernels; raises _BadLibrary."""
     values = {k: np.array(v) for k, v in PROBE.items()}
     moments = numpy_kernels.section_moments(values["ri"], values["Ri"], values["rj"], values["Rj"])
-    for name, function in numpy_kernels.KERNELS.items():
-        inputs = numpy_kernels.INPUTS[name]
-        extra = {"moments": moments} if "ri" in inputs else {}
-        expected = getattr(numpy_kernels, function)(*[values[k] for k in inputs], **extra)
+    for name, table in load_tables().items():
+        extra = {"moments": moments} if "ri" in table.inputs else {}
+        expected = getattr(numpy_kernels, table.function)(*[values[k] for k in table.inputs], **extra)
         try:
-            got = _run_batches(ffi, lib, {name: (function, inputs, expected[0].size)}, values)[name]
+            got = _run_batches(ffi, lib, (name,), values)[name]
         except AttributeError as error:
             raise _BadLibrary(f"the library lacks a kernel: {error}") from error
         except FloatingPointError as error:
             raise _BadLibrary(f"the probe failed: {error}") from error
         scale = np.abs(expected).max()
         if not np.abs(got - expected).max() <= PROBE_RTOL * scale:
-            raise _BadLibrary(f"the kernel conegen_{function}_batch disagrees with NumPy "
+            raise _BadLibrary(f"the kernel conegen_{table.function}_batch disagrees with NumPy "
                               f"(max difference {np.abs(got - expected).max():.3g} of {scale:.3g})")
 
 

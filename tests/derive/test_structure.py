@@ -22,15 +22,15 @@ import sympy as sp
 
 from conftest import element_matrices, section_from_radii
 from derive import kinematics as kin
-from derive.energy import ECCENTRICITY, e_i, e_j, f_i, f_j
+from derive.energy import ECCENTRICITY, TERMS, e_i, e_j, f_i, f_j
 from derive.moments import element_integrals, to_matrix
 from derive.section import (AREA_COEFFICIENTS, INERTIA_COEFFICIENTS, SECTION_COEFFICIENTS,
                             a1, a2, d1, d2, d3, d4, area_shape, inertia_shape, xi)
 
 l = kin.l
-SYMMETRIC = ("MT", "MR", "KB", "KS", "KA")
-SKEW = ("G", "MTC", "KCB", "KCS")
-ALL = ("MT", "MR", "G", "MTC", "KB", "KS", "KA", "KCB", "KCS", "Qc", "Qs")
+SYMMETRIC = tuple(t.name for t in TERMS if t.symmetry == "symmetric")
+SKEW = tuple(t.name for t in TERMS if t.symmetry == "skew")
+ALL = tuple(t.name for t in TERMS)
 MU, E, KG, P, OMEGA = 7810.0, 2.11e11, 0.85 * 8.12e10, 1.0e4, 300.0
 
 

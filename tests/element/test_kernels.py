@@ -1,7 +1,7 @@
 """The generated kernels (NumPy and C) against EXACT evaluation of the element.
 
-Three evaluations of all ten arrays (MT, MR, G, KB, KS, KA, KCB, KCS, Qc, Qs)
-are held against each other, entry by entry, to 1e-13 relative to each
+Three evaluations of every generated array (``conegen.element.MATRIX_NAMES`` and
+``VECTOR_NAMES``: MT, MR, G, MTC, KB, KS, KA, KCB, KCS, Qc, Qs) are held against each other, entry by entry, to 1e-13 relative to each
 matrix's largest entry (per element):
 
 * the NumPy and the C kernels, through ``element_matrices`` on one batch;
@@ -46,15 +46,17 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 from conegen import Cone, Material, element_matrices, load_tables
-from conegen import backend as c_backend
+from conegen.element import MATRIX_NAMES, VECTOR_NAMES, c_backend
 from conegen.generated import kernels
 
-NAMES = ("MT", "MR", "G", "MTC", "KB", "KS", "KA", "KCB", "KCS", "Qc", "Qs")
+pytestmark = pytest.mark.verification
+
+NAMES = MATRIX_NAMES + VECTOR_NAMES
 TOLERANCE = 1e-13
 SEED = 19850601
 PI = Fraction(math.pi)  # the double the kernels use, exactly; see the module docstring
-INPUTS = ("ri", "Ri", "rj", "Rj", "length", "E", "G", "rho", "kappa", "P",
-          "e_i", "e_j", "f_i", "f_j")
+#: Every kernel input (the union of the generated kernels' inputs).
+INPUTS = tuple(dict.fromkeys(k for table in load_tables().values() for k in table.inputs))
 #: physical constant of each table, as kernel input names (Qc, Qs per unit Omega^2)
 CONSTANTS = {"mu*A_i": ("rho",), "mu*I_i": ("rho",), "E*I_i": ("E",),
              "k*G*A_i": ("kappa", "G"), "P": ("P",), "Omega^2*mu*A_i": ("rho",)}
@@ -143,7 +145,7 @@ def require_c_backend():
 
 
 def evaluate(batch, backend):
-    """All ten arrays of the batch, flattened to (N, 144) / (N, 12)."""
+    """Every generated array of the batch, flattened to (N, 144) / (N, 12)."""
     if backend == "c":
         require_c_backend()
     cones = Cone(batch["ri"], batch["Ri"], batch["rj"], batch["Rj"], batch["length"])
@@ -423,7 +425,7 @@ def sympy_section(ri, Ri, rj, Rj):
 
 
 def sympy_arrays(values, index, matrices):
-    """All ten arrays of one element from ElementMatrix.exact at Rational inputs."""
+    """Every generated array of one element from ElementMatrix.exact at Rational inputs."""
     import sympy as sp
 
     from derive.energy import ECCENTRICITY

@@ -1,4 +1,7 @@
-"""Streaming assembly of a serial chain of conical elements into sparse matrices.
+"""Streaming assembly of a serial chain of conical elements into sparse matrices (bench only).
+
+Used by the element benchmark (``bench/run.py``) and its test (``bench/test_chain.py``);
+the rotor layer assembles its own systems on its DOF map.
 
 ``assemble_chain(cones, material, ...)`` assembles N elements, element k joining
 node k and node k + 1 (nodes 0..N), into global CSR matrices without ever holding
@@ -48,8 +51,8 @@ from functools import lru_cache
 import numpy as np
 import scipy.sparse as sps
 
-from .element import (MATRIX_NAMES, Cone, InvalidInputType, Material, chunk_size, element_matrices,
-                      iter_element_matrices)
+from conegen.element import (DERIVED, MATRIX_NAMES, Cone, InvalidInputType, Material, chunk_size,
+                             element_matrices, iter_element_matrices)
 
 __all__ = ["assemble_chain", "LOCAL_TO_GLOBAL_OFFSET", "NODE_DOFS", "element_pattern"]
 
@@ -57,7 +60,7 @@ __all__ = ["assemble_chain", "LOCAL_TO_GLOBAL_OFFSET", "NODE_DOFS", "element_pat
 NODE_DOFS = ("v", "w", "B", "Gamma", "beta", "gamma")
 #: Element DOF (paper order) -> global DOF minus 6k, for element k.
 LOCAL_TO_GLOBAL_OFFSET = np.array([0, 1, 2, 3, 6, 7, 8, 9, 4, 5, 10, 11], dtype=np.int64)
-_ASSEMBLED = MATRIX_NAMES + ("KC",)
+_ASSEMBLED = MATRIX_NAMES + tuple(DERIVED)
 
 
 @lru_cache(maxsize=None)
@@ -67,9 +70,9 @@ def element_pattern(name: str) -> tuple[tuple[int, int], ...]:
         raise ValueError(f"names: {name!r} is not a matrix (expected one of {_ASSEMBLED})")
     probe = Cone([0.011, 0.004], [0.037, 0.052], [0.023, 0.0], [0.029, 0.041], [0.31, 0.17])
     material = Material(2.07e11, 7.9e10, 7.8e3, 0.83)
-    base = ("KCB", "KCS") if name == "KC" else (name,)
-    m = element_matrices(probe, material, axial_load=[1.3e4, -2.1e3], backend="numpy", names=base)
-    array = m["KC"] if name == "KC" else m[name]
+    m = element_matrices(probe, material, axial_load=[1.3e4, -2.1e3], backend="numpy",
+                         names=DERIVED.get(name, (name,)))
+    array = m[name]
     mask = np.any(array != 0.0, axis=0)
     return tuple((int(r), int(c)) for r, c in zip(*np.nonzero(mask)))
 
@@ -176,7 +179,7 @@ def assemble_chain(cones: Cone, material: Material,
     (= 6k + [0,1,2,3] for v_i..Gamma_i, 6(k+1) + [0,1,2,3] for v_j..Gamma_j,
     6k + [4,5] for beta_i, gamma_i, 6(k+1) + [4,5] for beta_j, gamma_j).
 
-    ``names`` any of MT, MR, G, KB, KS, KA, KCB, KCS, KC. Element matrices are
+    ``names`` any of the generated matrices (``conegen.element.MATRIX_NAMES``) and KC. Element matrices are
     evaluated ``chunk`` elements at a time (``iter_element_matrices`` with
     ``backend``); only each matrix's nonzero-pattern entries are kept and the
     contributions of shared nodes are summed. Memory: the CSR output plus
@@ -200,8 +203,7 @@ def assemble_chain(cones: Cone, material: Material,
     layouts = {name: _Layout(name, n) for name in names}
     data = {name: np.zeros(lay.nnz) for name, lay in layouts.items()}
     indices = {name: np.empty(lay.nnz, dtype=lay.index_dtype) for name, lay in layouts.items()}
-    wanted = tuple(dict.fromkeys(x for name in names
-                                 for x in (("KCB", "KCS") if name == "KC" else (name,))))
+    wanted = tuple(dict.fromkeys(x for name in names for x in DERIVED.get(name, (name,))))
     masks = {}
     for name in names:
         mask = np.zeros((12, 12), dtype=bool)

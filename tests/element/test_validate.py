@@ -11,8 +11,9 @@ import pytest
 
 from conegen import (Cone, Material, element_equations, element_matrices,
                      iter_element_matrices)
-from conegen.element import (ALL_NAMES, MATRIX_NAMES, VECTOR_NAMES, ElementEquations,
-                             InvalidInputType, _evaluate, _prepare)
+from conegen.element import ALL_NAMES, MATRIX_NAMES, VECTOR_NAMES, ElementEquations, InvalidInputType
+from conegen.element.kernels import evaluate
+from conegen.element.matrices import _prepare
 
 GOOD_CONE = dict(ri=0.01, Ri=0.03, rj=0.012, Rj=0.02, length=0.1)
 STEEL = dict(E=2.1e11, G=8.1e10, rho=7850.0, shear_factor=0.8)
@@ -222,15 +223,15 @@ def test_accepted_extremes_keep_every_entry(backend, power):
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_the_kernels_guard_names_the_first_non_finite_element(backend):
-    """Below the range check: the kernels themselves report the first bad element (NumPy
-    searches its computed values, C returns the index)."""
+    """Below the range check (skipped: ``in_range``): the kernels themselves report the first
+    bad element (NumPy searches its computed values, C returns the index)."""
     cones = batch(5000)
     request = _prepare(cones, steel(), 0.0, (0.0,) * 4, backend, False, ("KB",))
     values = {k: np.broadcast_to(v, (5000,)).copy() for k, v in request.values.items()}
     values["E"][[3001, 4000]] = np.inf  # what the range check keeps away from the kernels
-    with np.errstate(all="ignore"), pytest.raises(FloatingPointError) as info:
-        _evaluate(values, request.backend, ("KB",))
-    assert info.value.args == ("KB not finite", 3001)
+    with np.errstate(all="ignore"), pytest.raises(ValueError) as info:
+        evaluate(values, ("KB",), request.backend, offset=0, in_range=True)
+    assert str(info.value).startswith("element matrices: KB not finite for element 3001:")
 
 
 # --------------------------------------------------------------------------- indexing

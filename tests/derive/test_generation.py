@@ -1,4 +1,4 @@
-"""Generation: byte-determinism, the check, atomic writes, headers, runtime imports."""
+"""Generation: byte-determinism, no docstring read, the check, atomic writes, headers, runtime imports."""
 
 from __future__ import annotations
 
@@ -10,14 +10,29 @@ from pathlib import Path
 
 import pytest
 
-from derive import emit
+import derive
+from conftest import element_matrices
+from derive import emit, write
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
+DERIVE_MODULES = [name for name in sys.modules if name == "derive" or name.startswith("derive.")]
 
 
 @pytest.fixture(scope="module")
 def files() -> dict[str, bytes]:
-    return emit.render()
+    """Every artifact, rendered with every docstring of derive/ removed: generation reads none
+    (its prose is in templates/partials/), so the files must still equal generated/."""
+    ir = tuple(element_matrices().values())
+    with pytest.MonkeyPatch.context() as patch:
+        for name in DERIVE_MODULES:
+            patch.setattr(sys.modules[name], "__doc__", None)
+        return emit.render(ir)
+
+
+def test_every_module_of_derive_is_rendered_without_its_docstring() -> None:
+    """Guard the guard: the fixture above blanks the docstrings of all of derive/."""
+    stages = {p.stem for p in Path(derive.__file__).parent.glob("*.py")} - {"__init__", "__main__"}
+    assert {f"derive.{stage}" for stage in stages} <= set(DERIVE_MODULES)
 
 
 def test_generated_folder_is_up_to_date(files: dict[str, bytes]) -> None:
@@ -64,14 +79,14 @@ class Interrupted(Exception):
 
 def test_interrupted_exchange_leaves_previous_tree(tmp_path: Path, monkeypatch) -> None:
     target = tmp_path / "generated"
-    emit.write_tree({"a.txt": b"old"}, target)
+    write.write_tree({"a.txt": b"old"}, target)
 
     def boom(a, b):
         raise Interrupted
 
-    monkeypatch.setattr(emit, "_exchange", boom)
+    monkeypatch.setattr(write, "_exchange", boom)
     with pytest.raises(Interrupted):
-        emit.write_tree({"a.txt": b"new", "b.txt": b"new"}, target)
+        write.write_tree({"a.txt": b"new", "b.txt": b"new"}, target)
     assert sorted(p.name for p in target.iterdir()) == ["a.txt"]
     assert (target / "a.txt").read_bytes() == b"old"
     assert not list(tmp_path.glob("generated.staging-*"))
@@ -79,8 +94,8 @@ def test_interrupted_exchange_leaves_previous_tree(tmp_path: Path, monkeypatch) 
 
 def test_interrupted_two_step_swap_is_recovered(tmp_path: Path, monkeypatch) -> None:
     target = tmp_path / "generated"
-    emit.write_tree({"a.txt": b"old"}, target)
-    monkeypatch.setattr(emit, "_exchange", lambda a, b: False)
+    write.write_tree({"a.txt": b"old"}, target)
+    monkeypatch.setattr(write, "_exchange", lambda a, b: False)
     real_rename = Path.rename
 
     def rename(self, other):
@@ -90,12 +105,12 @@ def test_interrupted_two_step_swap_is_recovered(tmp_path: Path, monkeypatch) -> 
 
     monkeypatch.setattr(Path, "rename", rename)
     with pytest.raises(Interrupted):
-        emit.write_tree({"a.txt": b"new"}, target)
+        write.write_tree({"a.txt": b"new"}, target)
     monkeypatch.setattr(Path, "rename", real_rename)
     assert not target.exists()  # between the two renames
-    emit.recover(target)
+    write.recover(target)
     assert (target / "a.txt").read_bytes() == b"old"
-    emit.write_tree({"a.txt": b"new"}, target)
+    write.write_tree({"a.txt": b"new"}, target)
     assert (target / "a.txt").read_bytes() == b"new"
 
 

@@ -19,13 +19,8 @@ from .coefficients import load_tables
 
 #: Log10 magnitude factors of one element: length, section area and inertia
 #: scales (largest end), squared radius scale, and the material and load inputs.
+#: A matrix's own factors are ``load_tables()[name].magnitude_factors`` (generated).
 _FACTORS = ("l", "area", "inertia", "radius2", "rho", "E", "Gk", "P", "e")
-#: Per matrix: its factors and the powers of l its entries and intermediates carry
-#: (prefactor power plus the entry powers of the coefficient tables).
-_MATRIX_FACTORS = {"MT": ("rho", "area"), "MTC": ("rho", "area"), "MR": ("rho", "inertia"),
-                   "G": ("rho", "inertia"), "KB": ("E", "inertia"), "KCB": ("E", "inertia"),
-                   "KS": ("Gk", "area"), "KCS": ("Gk", "area"), "KA": ("P",),
-                   "Qc": ("rho", "area", "e"), "Qs": ("rho", "area", "e")}
 #: |log10| beyond which a magnitude is out of range: double precision spans
 #: 1e-308..1e308, less ~1e7 for the integer coefficients and factorial denominators
 #: and a further margin for sums of terms.
@@ -38,7 +33,8 @@ def _range_checks(names: tuple[str, ...]) -> tuple[np.ndarray, tuple[str, ...], 
     and the rows that bound them over a batch (see ``_check_range``).
 
     Each matrix contributes every product of a subset of its factors with each
-    power of l it uses (so the intermediates of the kernels are covered too).
+    power of l it uses (prefactor power plus the entry powers of its table), so the
+    intermediates of the kernels are covered too.
     """
     tables = load_tables()
     rows, owners, seen = [], [], set()
@@ -49,7 +45,7 @@ def _range_checks(names: tuple[str, ...]) -> tuple[np.ndarray, tuple[str, ...], 
         table = tables[name]
         powers = {table.l_power + p for p, _ in table.entries.values()}
         powers |= {p for q in powers for p in range(min(q, 0), max(q, 0) + 1)}
-        factors = _MATRIX_FACTORS[name]
+        factors = table.magnitude_factors
         for mask in range(1 << len(factors)):
             chosen = [f for bit, f in enumerate(factors) if mask >> bit & 1]
             for power in sorted(powers):

@@ -1,4 +1,4 @@
-"""The generated C and the backend that builds and loads it (conegen.backend).
+"""The generated C and the backend that builds and loads it (conegen.element.c_backend).
 
 Strict compilation and a sanitized, valgrind-checked driver; then the backend
 under faults: a damaged or unusable cache, broken, hanging or lying compilers,
@@ -26,9 +26,9 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 GENERATED = ROOT / "generated"
-DRIVER = Path(__file__).resolve().parent / "c" / "driver.c"
+DRIVER = ROOT / "tests" / "c" / "driver.c"
 STRICT = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 
 
@@ -98,7 +98,7 @@ import json, sys, warnings
 import numpy as np
 import conegen
 from conegen import Cone, Material, element_matrices
-from conegen import backend as c_backend
+from conegen.element import c_backend
 
 CONES = Cone([0.0, 0.01], [0.03, 0.03], [0.01, 0.0], [0.02, 0.0], [0.1, 0.2])
 MATERIAL = Material(2.1e11, 8.1e10, 7850.0, 0.8)

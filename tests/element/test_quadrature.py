@@ -6,6 +6,7 @@ quadrature of the energy integrals written out here from their definitions:
 
     MT  = mu   int A  PSI^T PSI ds              MR  = mu int I PHI^T PHI ds
     G   = mu   int Ip (Gamma^T B - B^T Gamma) ds, Ip = 2 I  (from T_gyro, Lagrange)
+    MTC = mu   int 2A PSI^T N PSI ds             (rotating-frame Coriolis)
     KB  = E    int I  PHI_s^T PHI_s ds          KS  = kG int A CHI^T CHI ds
     KA  = P    int    PSI_s^T PSI_s ds
     KCB = E    int I  PHI_s^T N PHI_s ds        KCS = kG int A CHI^T N CHI ds
@@ -39,17 +40,20 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from conegen.element import MATRIX_NAMES, VECTOR_NAMES
 from conftest import element_matrices, section_from_radii
 from derive import kinematics as kin
 from derive.energy import ECCENTRICITY
 from derive.section import xi
+
+pytestmark = pytest.mark.verification
 
 RTOL = 1e-12
 N_GAUSS = 10
 
 # Physical constants (SI, steel-like); kG = k * G_shear.
 MU, E, KG, P, OMEGA = 7810.0, 2.11e11, 0.85 * 8.12e10, -3.7e4, 314.0
-NAMES = ("MT", "MR", "G", "MTC", "KB", "KS", "KA", "KCB", "KCS", "Qc", "Qs")
+NAMES = MATRIX_NAMES + VECTOR_NAMES
 
 
 # ---------------------------------------------------------------------------
@@ -234,6 +238,6 @@ def test_generated_kernels_equal_quadrature(backend):
     for name in NAMES:
         for k, geometry_id in enumerate(ids):
             expected = quadrature(name, GEOMETRIES[geometry_id])
-            scale = OMEGA**2 if name in ("Qc", "Qs") else 1.0  # the kernels give Q per unit Omega^2
+            scale = OMEGA**2 if name in VECTOR_NAMES else 1.0  # the kernels give Q per unit Omega^2
             got = scale * m[name][k].reshape(expected.shape)
             assert relative_error(got, expected) < RTOL, (backend, name, geometry_id)

@@ -38,6 +38,8 @@ from reference.nelson1980 import euler_bernoulli_tapered_element, nelson1980_ele
 from reference.geometries import CYLINDERS, E, G_S, RHO, RTOL
 from reference.geometries import TAPERS as _TAPERS
 
+pytestmark = pytest.mark.verification
+
 TAPERS = [*_TAPERS, (0.02, 0.05, 0.0, 0.0, 0.2)]  # the last closing to a point
 
 
