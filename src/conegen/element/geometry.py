@@ -56,7 +56,7 @@ class Cone:
 
     @cached_property
     def magnitudes(self) -> np.ndarray:
-        """Extremes of the batch's length, area and radius (``conegen.magnitudes``)."""
+        """Extremes of the batch's length, area and radius (``magnitudes``)."""
         return geometry_extremes(self.ri, self.Ri, self.rj, self.Rj, self.length)
 
     def __len__(self) -> int:
@@ -109,7 +109,7 @@ class Material:
 
     @cached_property
     def magnitudes(self) -> np.ndarray:
-        """Extremes of rho, E and G k (``conegen.magnitudes``)."""
+        """Extremes of rho, E and G k (``magnitudes``)."""
         return extremes(self.rho, self.E, self.G * self.shear_factor)
 
     def __eq__(self, other: object) -> bool:
