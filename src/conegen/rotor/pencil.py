@@ -12,7 +12,7 @@ import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 
-from .equations_pending import fixed_frame
+from ..element.equations import fixed_frame
 from .stamp import BearingStamp
 
 #: The pencil K + s C + s^2 M is factorised as a band (LAPACK gbtrf) when its band

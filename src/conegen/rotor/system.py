@@ -29,7 +29,7 @@ import numpy as np
 import scipy.sparse as sps
 
 from ..element import element_matrices
-from .equations_pending import rotating_frame
+from ..element.equations import rotating_frame
 from .model import NODE_DOFS, Rotor
 from .pencil import PencilFamily, PencilParts
 from .stamp import BearingStamp
