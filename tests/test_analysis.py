@@ -385,9 +385,9 @@ def test_disk_rotor_campbell_tracking_and_critical_speeds():
     assert len(criticals) >= 4
     for c in criticals:
         assert abs(2 * math.pi * c.frequency_hz / c.speed - 1) < 1e-6
-        assert c.whirl == result.whirl[-1, c.mode]
+        assert c.whirl == result.whirl[-1, c.track]
         i = np.searchsorted(speeds, c.speed)
-        gap = 2 * math.pi * f[[i - 1, i], c.mode] - speeds[[i - 1, i]]
+        gap = 2 * math.pi * f[[i - 1, i], c.track] - speeds[[i - 1, i]]
         assert gap[0] * gap[1] <= 0
     forward = [c for c in criticals if c.whirl == "forward"]
     assert forward and forward[0].speed == pytest.approx(_first_forward_critical(system), rel=1e-9)
@@ -583,7 +583,7 @@ def test_campbell_critical_speeds_equal_a_search_on_full_solves():
     for c in result.critical_speeds:
         i = np.searchsorted(speeds, c.speed) - 1
         left = an.modes(system, speeds[i], 10).modes
-        shape = min(left, key=lambda m: abs(m.frequency_hz - result.frequency_hz[i, c.mode])).shape
+        shape = min(left, key=lambda m: abs(m.frequency_hz - result.frequency_hz[i, c.track])).shape
 
         def gap(speed: float) -> float:
             mode = max(an.modes(system, speed, 10).modes, key=lambda m: an.mac(m.shape, shape))

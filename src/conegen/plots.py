@@ -1,15 +1,16 @@
 """Plots of the rotor-dynamics results (PNG, matplotlib's Agg canvas; ``pip install conegen[plot]``).
 
-``plot_campbell``            damped natural frequencies against speed, forward / backward /
-                             mixed whirl told apart, the excitation-order lines and the
-                             critical speeds
+``plot_campbell``            damped natural frequencies against speed on the tracks (each
+                             labelled by its index), forward / backward / mixed whirl told
+                             apart, the excitation-order lines and the critical speeds with
+                             their tracks
 ``plot_mode_shape``          a mode's orbits along the shaft (3-D) with the two lateral views
 ``plot_unbalance_response``  Bode plots: amplitude and phase against speed per node
 ``plot_stability``           logarithmic decrements against speed, the onset of instability
 
 The figures are drawn on ``matplotlib.figure.Figure`` directly (no pyplot): nothing of
-matplotlib's global state (the interactive backend) is touched. Speeds are shown in
-rev/min; the results carry rad/s.
+matplotlib's global state (the interactive backend) is touched. The figures read the typed
+results of ``conegen.analysis``. Speeds are shown in rev/min; the results carry rad/s.
 """
 
 from __future__ import annotations
@@ -19,14 +20,19 @@ from pathlib import Path
 
 import numpy as np
 
+from .analysis.results import Campbell, Mode, Response, Stability
 from .files import atomic_path
+from .system import RotorSystem
+from .units import RPM
 
 __all__ = ["PlotUnavailable", "available", "plot_campbell", "plot_mode_shape", "plot_stability", "plot_unbalance_response"]
 
-from .units import RPM
 _WHIRL_STYLE = {"forward": dict(color="tab:red", marker="^", label="forward"),
                 "backward": dict(color="tab:blue", marker="v", label="backward"),
                 "mixed": dict(color="tab:gray", marker="o", label="mixed")}
+
+_TRACK_LABEL_GAP = 0.022
+"""Least spacing of the track names, a fraction of the frequency axis (~8 pt on the figure)."""
 
 
 class PlotUnavailable(RuntimeError):
@@ -68,16 +74,24 @@ def _whirl_scatter(axes, speeds_rpm: np.ndarray, values: np.ndarray, whirl: np.n
             axes.scatter(x[mask], values[mask], s=14, zorder=3, **style)
 
 
-def plot_campbell(campbell, path) -> Path:
-    """Campbell diagram of ``analysis.campbell`` (frequency in Hz against rev/min)."""
+def plot_campbell(campbell: Campbell, path) -> Path:
+    """Campbell diagram of ``analysis.campbell`` (frequency in Hz against rev/min): the tracks
+    (grey lines, "track k" at the right end), their whirl per speed, the order lines and the
+    critical speeds (circles, "track k" and the speed)."""
     figure = new_figure(figsize=(8, 5.5), layout="constrained")
     axes = figure.add_subplot()
     rpm = np.asarray(campbell.speeds, dtype=float) / RPM
     frequency = np.asarray(campbell.frequency_hz, dtype=float)
     _whirl_scatter(axes, rpm, frequency, campbell.whirl)
+    top = np.nanmax(frequency) * 1.05 if np.isfinite(frequency).any() else 1.0
     for k in range(frequency.shape[1]):
         axes.plot(rpm, frequency[:, k], color="0.8", lw=0.8, zorder=1)
-    top = np.nanmax(frequency) * 1.05 if np.isfinite(frequency).any() else 1.0
+    label_at = -np.inf  # the track names at the right end, upwards, at least ~8 pt apart
+    for k in np.argsort(frequency[-1], kind="stable"):
+        if np.isfinite(frequency[-1, k]):
+            label_at = max(frequency[-1, k], label_at + _TRACK_LABEL_GAP * top)
+            axes.annotate(f"track {k}", (rpm[-1], label_at), textcoords="offset points", xytext=(4, 0),
+                          fontsize=6, va="center", color="0.4", annotation_clip=False)
     for order in campbell.orders:
         line = order * rpm / 60.0
         axes.plot(rpm, line, "k--", lw=1.0, zorder=2)
@@ -85,13 +99,15 @@ def plot_campbell(campbell, path) -> Path:
         if visible.any():
             i = int(np.nonzero(visible)[0][-1])
             axes.annotate(f"{order:g}X", (rpm[i], line[i]), textcoords="offset points", xytext=(3, 3), fontsize=8)
-    critical = list(campbell.critical_speeds)
+    critical = campbell.critical_speeds
     if critical:
         axes.scatter([c.speed / RPM for c in critical], [c.frequency_hz for c in critical], s=60,
                      facecolors="none", edgecolors="k", linewidths=1.5, zorder=4, label="critical speed")
-        for c in critical:
-            axes.annotate(f"{c.speed / RPM:.0f} rpm", (c.speed / RPM, c.frequency_hz), textcoords="offset points",
-                          xytext=(5, -12), fontsize=8)
+        for c in critical:  # a forward whirl's name above left, the others' below right (pairs split)
+            above = c.whirl == "forward"
+            axes.annotate(f"track {c.track}\n{c.speed / RPM:.0f} rpm", (c.speed / RPM, c.frequency_hz),
+                          textcoords="offset points", xytext=(-5, 5) if above else (5, -5), fontsize=6,
+                          ha="right" if above else "left", va="bottom" if above else "top")
     axes.set_xlim(rpm.min(), rpm.max() if rpm.max() > rpm.min() else rpm.min() + 1.0)
     axes.set_ylim(0.0, top)
     axes.set_xlabel("speed (rev/min)")
@@ -102,7 +118,7 @@ def plot_campbell(campbell, path) -> Path:
     return save_png(figure, path)
 
 
-def plot_mode_shape(system, mode, path) -> Path:
+def plot_mode_shape(system: RotorSystem, mode: Mode, path) -> Path:
     """The orbits of a mode (``analysis.Mode``, full-DOF complex ``shape``) along the shaft:
     a 3-D view and the v and w views, normalised to the largest translation."""
     figure = new_figure(figsize=(10, 5.5), layout="constrained")
@@ -120,6 +136,7 @@ def plot_mode_shape(system, mode, path) -> Path:
     orbit_v = np.real(v[:, None] * np.exp(1j * theta))
     orbit_w = np.real(w[:, None] * np.exp(1j * theta))
     space = figure.add_subplot(1, 2, 1, projection="3d")
+    space.set_box_aspect(None, zoom=0.85)  # the tick labels inside the panel, clear of the 2-D views
     for i in range(x.size):
         space.plot(np.full(theta.size, x[i]), orbit_v[i], orbit_w[i], color="tab:blue", lw=0.8)
     space.plot(x, orbit_v[:, 0], orbit_w[:, 0], color="tab:red", lw=1.5, label="t = 0")
@@ -143,7 +160,7 @@ def plot_mode_shape(system, mode, path) -> Path:
     return save_png(figure, path)
 
 
-def plot_unbalance_response(response, path) -> Path:
+def plot_unbalance_response(response: Response, path) -> Path:
     """Bode plots of ``analysis.unbalance_response``: amplitude (log) and phase per node, v and w."""
     figure = new_figure(figsize=(8, 7), layout="constrained")
     rpm = np.asarray(response.speeds, dtype=float) / RPM
@@ -174,31 +191,28 @@ def plot_unbalance_response(response, path) -> Path:
     return save_png(figure, path)
 
 
-def plot_stability(result, path, speeds_rad_s=None) -> Path:
-    """Logarithmic decrements against speed: of an ``analysis.Campbell`` (every mode, by
-    whirl), or of an ``analysis.Stability`` (its ``log_dec``; pass the sweep's
-    ``speeds_rad_s`` if the result does not carry them), with the onset of instability."""
-    speeds = getattr(result, "speeds", None) if speeds_rad_s is None else speeds_rad_s
-    if speeds is None:
+def plot_stability(result: Campbell | Stability, path, speeds_rad_s=None) -> Path:
+    """Logarithmic decrements against speed, with the onset of instability: of a ``Campbell``
+    (every track, by whirl; the onset the first sample with a negative one), or of a
+    ``Stability`` (its least log decrement per sampled speed; a Stability does not carry its
+    speeds: pass the sweep's ``speeds_rad_s``)."""
+    if isinstance(result, Campbell):
+        speeds, onset = result.speeds, None
+        unstable = np.flatnonzero(np.nanmin(result.log_dec, axis=1) < 0)
+        if unstable.size:
+            onset = speeds[unstable[0]]
+    elif speeds_rad_s is None:
         raise ValueError("plot_stability: the speeds of the sweep are needed (speeds_rad_s)")
+    else:
+        speeds, onset = speeds_rad_s, result.onset_speed
     rpm = np.asarray(speeds, dtype=float) / RPM
-    log_dec = np.asarray(result.log_dec, dtype=float)
     figure = new_figure(figsize=(8, 5), layout="constrained")
     axes = figure.add_subplot()
-    whirl = getattr(result, "whirl", None)
-    if log_dec.ndim == 2 and whirl is not None:
-        _whirl_scatter(axes, rpm, log_dec, whirl)
-    elif log_dec.ndim == 2:
-        for k in range(log_dec.shape[1]):
-            axes.plot(rpm, log_dec[:, k], "-o", ms=3, label=f"mode {k}")
+    if isinstance(result, Campbell):
+        _whirl_scatter(axes, rpm, result.log_dec, result.whirl)
     else:
-        axes.plot(rpm, log_dec, "-o", ms=3, label="least stable mode")
+        axes.plot(rpm, result.log_dec, "-o", ms=3, label="least stable mode")
     axes.axhline(0.0, color="k", lw=1.0)
-    onset = getattr(result, "onset_speed", None)
-    if onset is None and log_dec.ndim == 2:
-        least = np.nanmin(log_dec, axis=1)
-        unstable = np.nonzero(least < 0)[0]
-        onset = speeds[unstable[0]] if unstable.size else None
     if onset is not None:
         axes.axvline(onset / RPM, color="tab:red", ls="--", label=f"onset {onset / RPM:.0f} rpm")
     axes.set_xlabel("speed (rev/min)")

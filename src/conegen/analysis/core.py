@@ -980,7 +980,7 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
                     continue
                 root, mode = _critical(sweep, speeds[i:i + 2], roots[i:i + 2, j], shapes[i, j], carried[i], order)
                 criticals.append(CriticalSpeed(float(root), order, j, mode.frequency_hz, mode.whirl))
-    criticals.sort(key=lambda c: (c.speed, c.order, c.mode))
+    criticals.sort(key=lambda c: (c.speed, c.order, c.track))
     for array in (frequency, log_dec, whirl, macs):
         array.setflags(write=False)
     speeds = speeds.copy()

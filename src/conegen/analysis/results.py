@@ -1,11 +1,53 @@
 """Typed results of the rotor analyses (``conegen.analysis``): modes, Campbell diagrams with
-critical speeds, unbalance responses, stability and static deflection."""
+critical speeds, unbalance responses, stability and static deflection.
+
+Each result's ``to_dict()`` is its JSON document (what ``conegen ... --json`` prints):
+speeds in rev/min and units named in the keys (``speed_rpm``, ``v_amplitude_m``), NaN and
+infinities as None (an undamped resonance hit exactly), complex numbers as
+``{"real", "imag"}``; ``json.dumps(result.to_dict(), allow_nan=False)`` always succeeds.
+Mode shapes are left out (``Mode.shape`` holds them).
+"""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+from ..units import rad_s_to_rpm
+
+if TYPE_CHECKING:
+    from ..system import RotorSystem
+
+
+def _number(x: float) -> float | None:
+    """A float for JSON: NaN and infinities become None."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def _numbers(values) -> list[float | None]:
+    """``_number`` of each value (any shape, flattened in C order)."""
+    return [_number(x) for x in np.asarray(values, dtype=float).ravel()]
+
+
+def _complex(z: complex) -> dict[str, float | None]:
+    z = complex(z)
+    return {"real": _number(z.real), "imag": _number(z.imag)}
+
+
+def _rpm(speed: float) -> float | None:
+    """A speed (rad/s) in rev/min for JSON, to 15 significant digits: rpm -> rad/s -> rpm
+    leaves up to two units in the last bit, under half a unit of the 15th digit, so a speed
+    typed in rev/min with at most 15 digits (what DBL_DIG guarantees) comes back as typed."""
+    rpm = _number(rad_s_to_rpm(float(speed)))
+    return None if rpm is None else float(f"{rpm:.15g}")
+
+
+def _rpms(speeds: np.ndarray) -> list[float | None]:
+    return [_rpm(speed) for speed in np.asarray(speeds, dtype=float)]
 
 
 @dataclass(frozen=True)
@@ -22,6 +64,12 @@ class Mode:
     whirl: str
     shape: np.ndarray
 
+    def to_dict(self) -> dict:
+        """frequency_hz, whirl, log_dec, damping_ratio, eigenvalue {real, imag} (rad/s); no shape."""
+        return {"frequency_hz": _number(self.frequency_hz), "whirl": str(self.whirl),
+                "log_dec": _number(self.log_dec), "damping_ratio": _number(self.damping_ratio),
+                "eigenvalue": _complex(self.eigenvalue)}
+
 
 @dataclass(frozen=True)
 class ModalResult:
@@ -36,23 +84,34 @@ class ModalResult:
     def frequency_hz(self) -> np.ndarray:
         return np.array([m.frequency_hz for m in self.modes])
 
+    def to_dict(self) -> dict:
+        """speed_rpm, solver, frame and the modes (``Mode.to_dict``) in ascending frequency."""
+        return {"speed_rpm": _rpm(self.speed), "solver": str(self.solver), "frame": str(self.frame),
+                "modes": [m.to_dict() for m in self.modes]}
+
 
 @dataclass(frozen=True)
 class CriticalSpeed:
-    """A tracked mode's frequency crossing order * speed / 2 pi: speed (rad/s), order, tracked
-    mode index (Campbell column), frequency (Hz) of the mode there, its whirl."""
+    """A tracked mode's frequency crossing order * speed / 2 pi: speed (rad/s), order, the
+    track (the column of ``Campbell.frequency_hz``, ``log_dec`` and ``whirl``), frequency (Hz)
+    of the mode there, its whirl."""
 
     speed: float
     order: float
-    mode: int
+    track: int
     frequency_hz: float
     whirl: str
+
+    def to_dict(self) -> dict:
+        return {"speed_rpm": _rpm(self.speed), "order": float(self.order), "track": int(self.track),
+                "frequency_hz": _number(self.frequency_hz), "whirl": str(self.whirl)}
 
 
 @dataclass(frozen=True)
 class Campbell:
-    """Tracked modes over speeds: frequency_hz, log_dec, whirl (S, K); mac (S - 1, K) is the
-    MAC of each tracked mode between neighbouring speeds (1: the same shape)."""
+    """Tracked modes over speeds: frequency_hz, log_dec, whirl (S, K), column k the track k
+    (one mode followed by shape); mac (S - 1, K) is the MAC of each track between
+    neighbouring speeds (1: the same shape)."""
 
     speeds: np.ndarray
     frequency_hz: np.ndarray
@@ -61,6 +120,22 @@ class Campbell:
     orders: tuple[float, ...]
     critical_speeds: tuple[CriticalSpeed, ...]
     mac: np.ndarray
+
+    def to_dict(self) -> dict:
+        """speed_rpm (S); orders; tracks (K): per track its index and, per speed, frequency_hz,
+        whirl, log_dec (S) and mac (S - 1); modes (S): per speed every track in ascending
+        frequency, each {track, frequency_hz, whirl, log_dec}; critical_speeds_rpm and
+        critical_speeds (``CriticalSpeed.to_dict``, its ``track`` indexing ``tracks``)."""
+        tracks = [{"track": k, "frequency_hz": _numbers(self.frequency_hz[:, k]),
+                   "whirl": [str(w) for w in self.whirl[:, k]], "log_dec": _numbers(self.log_dec[:, k]),
+                   "mac": _numbers(self.mac[:, k])} for k in range(self.frequency_hz.shape[1])]
+        modes = [[{"track": int(k), "frequency_hz": _number(self.frequency_hz[s, k]),
+                   "whirl": str(self.whirl[s, k]), "log_dec": _number(self.log_dec[s, k])}
+                  for k in np.argsort(self.frequency_hz[s], kind="stable")] for s in range(self.speeds.size)]
+        critical = [c.to_dict() for c in self.critical_speeds]
+        return {"speed_rpm": _rpms(self.speeds), "orders": [float(o) for o in self.orders],
+                "tracks": tracks, "modes": modes, "critical_speeds_rpm": [c["speed_rpm"] for c in critical],
+                "critical_speeds": critical}
 
 
 @dataclass(frozen=True)
@@ -99,6 +174,16 @@ class Response:
         d = np.abs(self.v) ** 2 + np.abs(self.w) ** 2 - np.abs(self.v**2 + self.w**2)
         return np.sqrt(np.maximum(d, 0.0) / 2)
 
+    def to_dict(self) -> dict:
+        """speed_rpm (S) and per node: amplitudes (m) and phases (deg, from v) of v and w, the
+        orbit's semi-major axis (m), each per speed."""
+        arrays = {"v_amplitude_m": self.v_amplitude, "v_phase_deg": self.v_phase_deg,
+                  "w_amplitude_m": self.w_amplitude, "w_phase_deg": self.w_phase_deg,
+                  "major_axis_m": self.major_axis}
+        return {"speed_rpm": _rpms(self.speeds),
+                "nodes": [{"node": int(node), **{key: _numbers(values[:, j]) for key, values in arrays.items()}}
+                          for j, node in enumerate(self.nodes)]}
+
 
 @dataclass(frozen=True)
 class Stability:
@@ -109,6 +194,12 @@ class Stability:
     mode: Mode | None
     log_dec: np.ndarray
 
+    def to_dict(self) -> dict:
+        """onset_rpm (None: stable), mode (``Mode.to_dict`` or None), min_log_dec per sampled
+        speed (the sweep's speeds are the caller's: this result does not carry them)."""
+        return {"onset_rpm": None if self.onset_speed is None else _rpm(self.onset_speed),
+                "mode": None if self.mode is None else self.mode.to_dict(), "min_log_dec": _numbers(self.log_dec)}
+
 
 @dataclass(frozen=True)
 class Static:
@@ -117,5 +208,17 @@ class Static:
 
     displacement: np.ndarray
     reactions: tuple[tuple[str, int, float, float], ...]
+
+    def to_dict(self, system: RotorSystem) -> dict:
+        """nodes: per node of ``system`` (the one solved) its position_m, v_m, w_m, B_rad,
+        Gamma_rad; reactions: label, node, force_v_N, force_w_N."""
+        x = system.rotor.node_positions
+        units = {"v": "m", "w": "m", "B": "rad", "Gamma": "rad"}
+        nodes = [{"node": n, "position_m": _number(x[n]),
+                  **{f"{kind}_{unit}": _number(self.displacement[system.dofs.index(n, kind)])
+                     for kind, unit in units.items()}} for n in range(system.rotor.n_nodes)]
+        reactions = [{"label": str(label), "node": int(node), "force_v_N": _number(fv), "force_w_N": _number(fw)}
+                     for label, node, fv, fw in self.reactions]
+        return {"nodes": nodes, "reactions": reactions}
 
 

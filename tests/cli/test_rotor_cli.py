@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sps
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 PINNED = str(EXAMPLES / "pinned_shaft.toml")
 OVERHUNG = str(EXAMPLES / "overhung_tapered.toml")
@@ -78,7 +78,7 @@ def test_help_lists_the_rotor_commands():
 
 def test_campbell_json_of_the_pinned_shaft(campbell):
     out, _, result = campbell
-    assert set(out) >= {"speed_rpm", "modes", "critical_speeds_rpm"}
+    assert set(out) == {"speed_rpm", "orders", "tracks", "modes", "critical_speeds_rpm", "critical_speeds"}
     assert out["speed_rpm"] == [0.0, 5000.0, 10000.0, 15000.0, 20000.0, 25000.0, 30000.0]
     assert len(out["modes"]) == 7
     for modes in out["modes"]:
@@ -86,7 +86,8 @@ def test_campbell_json_of_the_pinned_shaft(campbell):
         frequencies = [m["frequency_hz"] for m in modes]
         assert frequencies == sorted(frequencies) and frequencies[0] > 0
         assert {m["whirl"] for m in modes} <= WHIRLS
-        assert all(set(m) == {"frequency_hz", "whirl", "log_dec"} for m in modes)
+        assert all(set(m) == {"track", "frequency_hz", "whirl", "log_dec"} for m in modes)
+        assert sorted(m["track"] for m in modes) == list(range(12))  # each track once per speed
         assert all(abs(m["log_dec"]) < 1e-6 for m in modes)  # undamped
     # first bending pair, Euler-Bernoulli (pi/2) sqrt(E/rho) d/4 = 102.06 Hz less shear and rotary inertia
     euler = math.pi / 2 * math.sqrt(2.11e11 / 7810.0) * 0.05 / 4
@@ -107,11 +108,54 @@ def test_campbell_plot_is_a_png(campbell):
 
 
 def test_campbell_text_output():
+    """One column per track, and each critical speed names its track: the column whose
+    frequencies bracket order * rpm / 60 across the critical speed."""
     result = conegen("campbell", PINNED, "--speeds", "0:10000:2", "--modes", "4")
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
-    assert lines[0].startswith("pinned uniform shaft") and "rpm" in lines[1]
-    assert any(line.startswith("critical speed") for line in lines)
+    assert lines[0].startswith("pinned uniform shaft")
+    assert lines[1].split() == ["rev/min", "track", "0", "track", "1", "track", "2", "track", "3"]
+    rows = [[float(value.rstrip("fbm")) for value in line.split()] for line in lines[2:4]]  # rpm, then tracks
+    critical = [line for line in lines if line.startswith("critical speed")]
+    assert critical
+    for line in critical:
+        track = int(line.split("track ")[1].split(",")[0])
+        low, high = (row[1 + track] - row[0] / 60 for row in rows)  # order 1 at 0 and 10000 rpm
+        assert low > 0 > high, line
+
+
+def test_campbell_critical_speeds_name_their_track_in_the_speed_table():
+    """On 0:60000:41, where the frequency order of the tracks differs from their index at 40 of
+    41 speeds: each critical speed's track, interpolated linearly at the critical speed, has
+    the frequency order * rpm / 60, and has its whirl at both neighbouring samples; the speed
+    table's entry of that track is the track's value at every speed.
+
+    The tolerance of the interpolation is its error bound, h^2 max|f''| / 8 on the bracket,
+    with f'' taken from the second differences of the track around it (f is smooth in speed
+    there: a gyroscopic split), plus the 1e-12 relative of the critical-speed search."""
+    out = run_json("campbell", PINNED, "--speeds", "0:60000:41")
+    rpm = np.array(out["speed_rpm"])
+    tracks = out["tracks"]
+    assert [t["track"] for t in tracks] == list(range(len(tracks)))
+    reordered = sum(any(m["track"] != k for k, m in enumerate(modes)) for modes in out["modes"])
+    assert reordered == 40  # the table is not in track order: a bare index would be ambiguous
+    assert out["critical_speeds"]
+    for c in out["critical_speeds"]:
+        assert "mode" not in c
+        track = tracks[c["track"]]
+        f = np.array(track["frequency_hz"])
+        i = int(np.searchsorted(rpm, c["speed_rpm"]))  # rpm[i - 1] < speed <= rpm[i]
+        window = f[max(i - 2, 0):i + 2]
+        curvature = np.abs(np.diff(window, 2)).max() / (rpm[1] - rpm[0]) ** 2  # max |f''|, Hz/rpm^2
+        tolerance = (rpm[1] - rpm[0]) ** 2 * curvature / 8 + 1e-12 * c["frequency_hz"]
+        crossing = c["order"] * c["speed_rpm"] / 60
+        assert abs(np.interp(c["speed_rpm"], rpm, f) - crossing) <= tolerance, c
+        assert abs(c["frequency_hz"] - crossing) <= 1e-9 * crossing, c
+        assert track["whirl"][i - 1] == track["whirl"][i] == c["whirl"], c
+        for s, modes in enumerate(out["modes"]):
+            entry = next(m for m in modes if m["track"] == c["track"])
+            assert (entry["frequency_hz"], entry["whirl"], entry["log_dec"]) == \
+                (track["frequency_hz"][s], track["whirl"][s], track["log_dec"][s])
 
 
 def test_modes_json_and_mode_shape_plot(tmp_path):
@@ -231,7 +275,11 @@ def test_bad_command_line_values_are_one_line_exit_2(tmp_path, capsys):
             (("unbalance", PINNED, "--speeds", "0:1000:2", "--node", "21"), "--node 21: out of range (0..20)"),
             (("modes", str(tmp_path / "missing.toml"), "--speed", "0"), "missing.toml: cannot read the model file"),
             (("campbell", PINNED, "--speeds", "0:1000:2", "--plot", "x.svg"), ".png"),
-            (("campbell", PINNED, "--speeds", "1000:0:3"), "STOP must be >= START"),
+            (("campbell", PINNED, "--speeds", "1000:0:3"), "argument --speeds: 1000:0:3: must be strictly increasing"),
+            (("campbell", PINNED, "--speeds", "1000:1000:5"),
+             "argument --speeds: 1000:1000:5: must be strictly increasing, got 1000 then 1000"),
+            (("stability", PINNED, "--speeds", "0:inf:3"), "argument --speeds: 0:inf:3: must be finite"),
+            (("unbalance", PINNED, "--speeds", "0:1000:1", "--node", "1"), "COUNT must be >= 2"),
             (("campbell", PINNED, "--speeds", "0:1000:x"), "START:STOP:COUNT"),
             (("campbell", PINNED, "--speeds", "0:1000:2", "--modes", "0"), "must be >= 1"),
             (("modes", PINNED, "--speed", "fast"), "not a number"),
@@ -240,9 +288,18 @@ def test_bad_command_line_values_are_one_line_exit_2(tmp_path, capsys):
 
 
 def test_negative_numbers_on_the_command_line(capsys):
-    """``--gravity-v -1e1`` is a value, not an option (the CLI's negative-number handling)."""
+    """``--gravity-v -1e1`` and ``--speeds -600:600:3`` are values, not options (the CLI's
+    negative-number rule); a negative speed spins the other way: the whirl directions swap."""
     result = in_process(capsys, "static", PINNED, "--gravity-v", "-1e1", "--json")
     assert result.returncode == 0 and json.loads(result.stdout)["gravity_m_s2"] == [-10.0, 0.0]
+    result = in_process(capsys, "campbell", PINNED, "--speeds", "-600:600:3", "--modes", "2", "--json")
+    assert result.returncode == 0, result.stderr
+    out = json.loads(result.stdout)
+    assert out["speed_rpm"] == [-600.0, 0.0, 600.0]
+    lower, upper = out["modes"][0], out["modes"][2]
+    assert [m["whirl"] for m in lower] == ["forward", "backward"] and [m["whirl"] for m in upper] == ["backward", "forward"]
+    # the sweep reaches -600 and 600 rpm from opposite sides: each eigenvalue to ~1e-12 relative
+    assert [m["frequency_hz"] for m in lower] == pytest.approx([m["frequency_hz"] for m in upper], rel=1e-10)
 
 
 def test_without_matplotlib_the_plot_is_one_line_exit_2(tmp_path):

@@ -1,0 +1,224 @@
+"""The rotor commands on a TOML model file (``conegen.model_file``): ``modes``, ``campbell``,
+``unbalance``, ``stability``, ``static`` and ``export``. Each loads the model, runs one
+analysis, and prints the result's JSON document (``to_dict()``) or a table, with ``--plot``
+also a figure (``conegen.plots``). Speeds are in rev/min on the command line, rad/s in the
+API. The analyses are imported where they run, so that ``conegen element`` and
+``conegen --version`` start without them."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ..units import RPM
+from .arguments import SPEEDS_HELP, UsageError, finite, integer, png, positive_integer, speed_range
+from .progress import Progress
+
+
+def _load(args: argparse.Namespace):
+    """The assembled model; with ``--plot``, matplotlib is checked first (before any sweep):
+    its absence is a usage error."""
+    from ..model_file import load_rotor
+    from ..system import assemble
+
+    if args.plot:
+        from ..plots import PlotUnavailable, available
+
+        try:
+            available()
+        except PlotUnavailable as error:
+            raise UsageError(str(error)) from None
+    return assemble(load_rotor(args.model))
+
+
+def _print_json(document: dict) -> None:
+    print(json.dumps(document, allow_nan=False))
+
+
+def _plotted(path: Path) -> None:
+    print(f"wrote {path}", file=sys.stderr)
+
+
+def _modes(args: argparse.Namespace) -> int:
+    from ..analysis import modes
+
+    system = _load(args)
+    result = modes(system, args.speed * RPM, k=args.modes)
+    if args.plot:
+        from ..plots import plot_mode_shape
+
+        if not 0 <= args.plot_mode < len(result.modes):
+            raise UsageError(f"--plot-mode {args.plot_mode}: out of range (0..{len(result.modes) - 1})")
+        _plotted(plot_mode_shape(system, result.modes[args.plot_mode], args.plot))
+    if args.json:
+        _print_json(result.to_dict())
+        return 0
+    print(f"{system.rotor.name}: {len(result.modes)} modes at {args.speed:g} rev/min ({result.solver})")
+    print(f"{'#':>3} {'frequency (Hz)':>15} {'whirl':>9} {'log dec':>11} {'damping ratio':>14}")
+    for i, mode in enumerate(result.modes):
+        print(f"{i:>3} {mode.frequency_hz:15.4f} {mode.whirl:>9} {mode.log_dec:11.4g} {mode.damping_ratio:14.4g}")
+    return 0
+
+
+def _campbell(args: argparse.Namespace) -> int:
+    from ..analysis import campbell
+
+    system = _load(args)
+    with Progress("campbell", len(args.speeds)) as progress:
+        result = campbell(system, args.speeds * RPM, k=args.modes, orders=tuple(args.order or (1.0,)),
+                          progress=progress.callback)
+    if args.plot:
+        from ..plots import plot_campbell
+
+        _plotted(plot_campbell(result, args.plot))
+    if args.json:
+        _print_json(result.to_dict())
+        return 0
+    tracks = range(result.frequency_hz.shape[1])
+    print(f"{system.rotor.name}: damped natural frequencies (Hz) of each track, a mode followed by its shape "
+          f"(f forward, b backward, m mixed whirl)")
+    print(f"{'rev/min':>12}" + "".join(f"{f'track {k}':>11}" for k in tracks))
+    for s, rpm in enumerate(args.speeds):
+        print(f"{rpm:12.1f}" + "".join(f"{result.frequency_hz[s, k]:10.3f}{result.whirl[s, k][0]}" for k in tracks))
+    for c in result.critical_speeds:
+        print(f"critical speed {c.speed / RPM:.1f} rpm: order {c.order:g}, track {c.track}, "
+              f"{c.frequency_hz:.3f} Hz, {c.whirl}")
+    return 0
+
+
+def _unbalance(args: argparse.Namespace) -> int:
+    from ..analysis import unbalance_response
+
+    system = _load(args)
+    last = system.rotor.n_nodes - 1
+    for node in args.node:
+        if not 0 <= node <= last:
+            raise UsageError(f"--node {node}: out of range (0..{last})")
+    with Progress("unbalance", len(args.speeds)) as progress:
+        result = unbalance_response(system, args.speeds * RPM, args.node, progress=progress.callback)
+    if args.plot:
+        from ..plots import plot_unbalance_response
+
+        _plotted(plot_unbalance_response(result, args.plot))
+    if args.json:
+        _print_json(result.to_dict())
+        return 0
+    print(f"{system.rotor.name}: unbalance response (amplitude m, phase deg)")
+    columns = (result.v_amplitude, result.v_phase_deg, result.w_amplitude, result.w_phase_deg, result.major_axis)
+    for j, node in enumerate(result.nodes):
+        print(f"node {node}:")
+        print(f"  {'rpm':>10} {'|v|':>11} {'phase v':>8} {'|w|':>11} {'phase w':>8} {'major':>11}")
+        for s, rpm in enumerate(args.speeds):
+            v, v_phase, w, w_phase, major = (column[s, j] for column in columns)
+            print(f"  {rpm:10.1f} {v:11.4e} {v_phase:8.1f} {w:11.4e} {w_phase:8.1f} {major:11.4e}")
+    return 0
+
+
+def _stability(args: argparse.Namespace) -> int:
+    from ..analysis import stability
+
+    system = _load(args)
+    speeds = args.speeds * RPM
+    with Progress("stability", len(speeds)) as progress:
+        result = stability(system, speeds, k=args.modes, progress=progress.callback)
+    if args.plot:
+        from ..plots import plot_stability
+
+        _plotted(plot_stability(result, args.plot, speeds))
+    if args.json:  # the sampled speeds are the command's: a Stability does not carry them
+        _print_json({"speed_rpm": [float(x) for x in args.speeds], **result.to_dict()})
+        return 0
+    if result.onset_speed is None:
+        print(f"{system.rotor.name}: stable from {args.speeds[0]:g} to {args.speeds[-1]:g} rev/min "
+              f"(least log dec {result.log_dec.min():.4g})")
+    else:
+        print(f"{system.rotor.name}: onset of instability at {result.onset_speed / RPM:.1f} rev/min: "
+              f"{result.mode.frequency_hz:.3f} Hz, {result.mode.whirl} whirl")
+    return 0
+
+
+def _static(args: argparse.Namespace) -> int:
+    from ..analysis import static_deflection
+
+    system = _load(args)
+    result = static_deflection(system, gravity=(args.gravity_v, args.gravity_w), speed=args.speed * RPM)
+    document = result.to_dict(system)
+    if args.json:  # the inputs are the command's
+        _print_json({"gravity_m_s2": [args.gravity_v, args.gravity_w], "speed_rpm": args.speed, **document})
+        return 0
+    print(f"{system.rotor.name}: static deflection under gravity ({args.gravity_v:g}, {args.gravity_w:g}) m/s^2")
+    print(f"{'node':>5} {'x (m)':>8} {'v (m)':>12} {'w (m)':>12} {'B (rad)':>12} {'Gamma (rad)':>12}")
+    for n in document["nodes"]:
+        print(f"{n['node']:>5} {n['position_m']:8.4f} {n['v_m']:12.4e} {n['w_m']:12.4e} {n['B_rad']:12.4e} "
+              f"{n['Gamma_rad']:12.4e}")
+    print("reactions (N):")
+    for r in document["reactions"]:
+        print(f"  node {r['node']:>3}: v {r['force_v_N']:12.4f}  w {r['force_w_N']:12.4f}  ({r['label']})")
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    from ..export import export_matrices
+
+    written = export_matrices(_load(args), args.out, format=args.format)
+    print(f"wrote {len(written)} files to {args.out}: " + ", ".join(p.name for p in written))
+    return 0
+
+
+def add_commands(sub) -> None:
+    """The parsers of the six rotor commands on the subcommands ``sub``."""
+
+    def command(name: str, helptext: str, run, description: str):
+        p = sub.add_parser(name, help=helptext, description=description + " SI units in the model file "
+                           "(conegen.model_file documents the schema); speeds in rev/min.")
+        p.add_argument("model", type=Path, metavar="MODEL", help="the rotor model (TOML)")
+        p.set_defaults(run=run, plot=None)
+        return p
+
+    modes = command("modes", "natural frequencies and modes at one speed", _modes,
+                    "Damped natural frequencies, whirl and logarithmic decrements at one speed.")
+    modes.add_argument("--speed", type=finite, required=True, metavar="RPM", help="spin speed, rev/min")
+    modes.add_argument("--modes", type=positive_integer, default=12, metavar="K", help="number of modes (12)")
+    modes.add_argument("--json", action="store_true")
+    modes.add_argument("--plot", type=png, metavar="FILE.png", help="also plot a mode shape (PNG)")
+    modes.add_argument("--plot-mode", type=integer, default=0, metavar="I",
+                       help="the mode plotted by --plot, from 0 (default 0, the lowest)")
+    campbell = command("campbell", "Campbell diagram over a speed range", _campbell,
+                       "Damped natural frequencies against speed on tracks (each a mode followed by its "
+                       "shape), the whirl of each, and the critical speeds where excitation orders cross "
+                       "them, each naming its track.")
+    campbell.add_argument("--speeds", type=speed_range, required=True, help=SPEEDS_HELP)
+    campbell.add_argument("--modes", type=positive_integer, default=12, metavar="K",
+                          help="number of modes per speed (12)")
+    campbell.add_argument("--order", type=finite, action="append", metavar="X",
+                          help="excitation order (repeatable; default 1)")
+    campbell.add_argument("--json", action="store_true")
+    campbell.add_argument("--plot", type=png, metavar="FILE.png", help="also write the diagram (PNG)")
+    unbalance = command("unbalance", "unbalance response over a speed range", _unbalance,
+                        "Steady response to the model's unbalances at nodes, against speed.")
+    unbalance.add_argument("--speeds", type=speed_range, required=True, help=SPEEDS_HELP)
+    unbalance.add_argument("--node", type=integer, action="append", required=True, metavar="N",
+                           help="a node whose response is reported (repeatable)")
+    unbalance.add_argument("--json", action="store_true")
+    unbalance.add_argument("--plot", type=png, metavar="FILE.png", help="also write the Bode plots (PNG)")
+    stability = command("stability", "onset speed of instability over a speed range", _stability,
+                        "The lowest speed of the range at which a mode has a negative logarithmic decrement.")
+    stability.add_argument("--speeds", type=speed_range, required=True, help=SPEEDS_HELP)
+    stability.add_argument("--modes", type=positive_integer, default=12, metavar="K",
+                           help="number of modes checked per speed (12)")
+    stability.add_argument("--json", action="store_true")
+    stability.add_argument("--plot", type=png, metavar="FILE.png", help="also plot the log decrements (PNG)")
+    static = command("static", "static deflection under gravity and the support reactions", _static,
+                     "Displacements per node and reactions of bearings and supports under gravity.")
+    static.add_argument("--gravity-v", type=finite, default=-9.80665, metavar="G",
+                        help="gravity along v, m/s^2 (default -9.80665)")
+    static.add_argument("--gravity-w", type=finite, default=0.0, metavar="G", help="gravity along w (default 0)")
+    static.add_argument("--speed", type=finite, default=0.0, metavar="RPM",
+                        help="speed for speed-dependent bearings (default 0)")
+    static.add_argument("--json", action="store_true")
+    export = command("export", "write the global matrices (npz or MatrixMarket) and the DOF table", _export,
+                     "M, C, K, G, KC, KA on the full DOF set, dofs.csv and free.csv (conegen.export).")
+    export.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
+    export.add_argument("--format", choices=("npz", "mtx"), default="npz")
