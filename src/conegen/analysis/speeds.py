@@ -37,7 +37,7 @@ def check_speeds(values: Sequence[float] | np.ndarray, name: str = "speeds") -> 
         raise ValueError(f"{name}: needs at least one speed")
     bad = np.flatnonzero(~np.isfinite(speeds))
     if bad.size:
-        raise ValueError(f"{name}: must be finite, got {speeds[bad[0]]!r} (value {bad[0]})")
+        raise ValueError(f"{name}: must be finite, got {float(speeds[bad[0]])!r} (value {bad[0]})")
     steps = np.flatnonzero(np.diff(speeds) <= 0)
     if steps.size:
         i = int(steps[0])

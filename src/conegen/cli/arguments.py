@@ -28,11 +28,15 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: {message}\n")
 
 
-def number(text: str) -> float:
+def _read(text: str, convert, what: str):
     try:
-        return float(text)
+        return convert(text)
     except ValueError as error:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from error
+        raise argparse.ArgumentTypeError(f"not {what}: {text!r}") from error
+
+
+def number(text: str) -> float:
+    return _read(text, float, "a number")
 
 
 def finite(text: str) -> float:
@@ -43,10 +47,7 @@ def finite(text: str) -> float:
 
 
 def integer(text: str) -> int:
-    try:
-        return int(text)
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from error
+    return _read(text, int, "an integer")
 
 
 def positive_integer(text: str) -> int:

@@ -170,46 +170,48 @@ def _export(args: argparse.Namespace) -> int:
 def add_commands(sub) -> None:
     """The parsers of the six rotor commands on the subcommands ``sub``."""
 
-    def command(name: str, helptext: str, run, description: str):
+    def command(name: str, helptext: str, run, description: str, *, sweep: bool = False, has_json: bool = True,
+                plot: str | None = None):
+        """A rotor command's parser: MODEL; ``--speeds`` for a ``sweep``; ``--json`` if it
+        ``has_json``; ``--plot`` (``plot`` its help) if it draws."""
         p = sub.add_parser(name, help=helptext, description=description + " SI units in the model file "
                            "(conegen.model_file documents the schema); speeds in rev/min.")
         p.add_argument("model", type=Path, metavar="MODEL", help="the rotor model (TOML)")
         p.set_defaults(run=run, plot=None)
+        if sweep:
+            p.add_argument("--speeds", type=speed_range, required=True, metavar="START:STOP:COUNT",
+                           help=SPEEDS_HELP)
+        if has_json:
+            p.add_argument("--json", action="store_true", help="print the result as JSON")
+        if plot:
+            p.add_argument("--plot", type=png, metavar="FILE.png", help=plot)
         return p
 
     modes = command("modes", "natural frequencies and modes at one speed", _modes,
-                    "Damped natural frequencies, whirl and logarithmic decrements at one speed.")
+                    "Damped natural frequencies, whirl and logarithmic decrements at one speed.",
+                    plot="also plot a mode shape (PNG)")
     modes.add_argument("--speed", type=finite, required=True, metavar="RPM", help="spin speed, rev/min")
     modes.add_argument("--modes", type=positive_integer, default=12, metavar="K", help="number of modes (12)")
-    modes.add_argument("--json", action="store_true")
-    modes.add_argument("--plot", type=png, metavar="FILE.png", help="also plot a mode shape (PNG)")
     modes.add_argument("--plot-mode", type=integer, default=0, metavar="I",
                        help="the mode plotted by --plot, from 0 (default 0, the lowest)")
     campbell = command("campbell", "Campbell diagram over a speed range", _campbell,
                        "Damped natural frequencies against speed on tracks (each a mode followed by its "
                        "shape), the whirl of each, and the critical speeds where excitation orders cross "
-                       "them, each naming its track.")
-    campbell.add_argument("--speeds", type=speed_range, required=True, help=SPEEDS_HELP)
+                       "them, each naming its track.", sweep=True, plot="also write the diagram (PNG)")
     campbell.add_argument("--modes", type=positive_integer, default=12, metavar="K",
                           help="number of modes per speed (12)")
     campbell.add_argument("--order", type=finite, action="append", metavar="X",
                           help="excitation order (repeatable; default 1)")
-    campbell.add_argument("--json", action="store_true")
-    campbell.add_argument("--plot", type=png, metavar="FILE.png", help="also write the diagram (PNG)")
     unbalance = command("unbalance", "unbalance response over a speed range", _unbalance,
-                        "Steady response to the model's unbalances at nodes, against speed.")
-    unbalance.add_argument("--speeds", type=speed_range, required=True, help=SPEEDS_HELP)
+                        "Steady response to the model's unbalances at nodes, against speed.", sweep=True,
+                        plot="also write the Bode plots (PNG)")
     unbalance.add_argument("--node", type=integer, action="append", required=True, metavar="N",
                            help="a node whose response is reported (repeatable)")
-    unbalance.add_argument("--json", action="store_true")
-    unbalance.add_argument("--plot", type=png, metavar="FILE.png", help="also write the Bode plots (PNG)")
     stability = command("stability", "onset speed of instability over a speed range", _stability,
-                        "The lowest speed of the range at which a mode has a negative logarithmic decrement.")
-    stability.add_argument("--speeds", type=speed_range, required=True, help=SPEEDS_HELP)
+                        "The lowest speed of the range at which a mode has a negative logarithmic decrement.",
+                        sweep=True, plot="also plot the log decrements (PNG)")
     stability.add_argument("--modes", type=positive_integer, default=12, metavar="K",
                            help="number of modes checked per speed (12)")
-    stability.add_argument("--json", action="store_true")
-    stability.add_argument("--plot", type=png, metavar="FILE.png", help="also plot the log decrements (PNG)")
     static = command("static", "static deflection under gravity and the support reactions", _static,
                      "Displacements per node and reactions of bearings and supports under gravity.")
     static.add_argument("--gravity-v", type=finite, default=-9.80665, metavar="G",
@@ -217,8 +219,7 @@ def add_commands(sub) -> None:
     static.add_argument("--gravity-w", type=finite, default=0.0, metavar="G", help="gravity along w (default 0)")
     static.add_argument("--speed", type=finite, default=0.0, metavar="RPM",
                         help="speed for speed-dependent bearings (default 0)")
-    static.add_argument("--json", action="store_true")
     export = command("export", "write the global matrices (npz or MatrixMarket) and the DOF table", _export,
-                     "M, C, K, G, KC, KA on the full DOF set, dofs.csv and free.csv (conegen.export).")
+                     "M, C, K, G, KC, KA on the full DOF set, dofs.csv and free.csv (conegen.export).", has_json=False)
     export.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
     export.add_argument("--format", choices=("npz", "mtx"), default="npz")

@@ -1,0 +1,49 @@
+"""The one speeds rule (``conegen.analysis.speeds.check_speeds``): what passes, and a message
+naming the caller's field (``speeds`` in the API, the range typed after ``--speeds`` on the
+command line) and the first offending value."""
+
+from __future__ import annotations
+
+import doctest
+import math
+
+import numpy as np
+import pytest
+
+from conegen.analysis import speeds as speeds_module
+from conegen.analysis.speeds import check_speeds
+
+
+@pytest.mark.parametrize("values", [[0.0], [5.0], [0.0, 1.0], [-100.0, 0.0, 100.0], np.linspace(0, 6000, 41),
+                                    (1, 2, 3)])
+def test_a_sweep_passes_as_a_new_float_array(values):
+    result = check_speeds(values)
+    assert result.dtype == float and result.ndim == 1
+    np.testing.assert_array_equal(result, np.asarray(values, dtype=float))
+    if isinstance(values, np.ndarray):
+        assert not np.shares_memory(result, values)
+
+
+@pytest.mark.parametrize("values, message", [
+    ([], "speeds: needs at least one speed"),
+    ([[0.0, 1.0]], "speeds: must be a 1-D sequence of speeds, got shape (1, 2)"),
+    (3.0, "speeds: must be a 1-D sequence of speeds, got shape ()"),
+    ([0.0, math.nan], "speeds: must be finite, got nan (value 1)"),
+    ([0.0, math.inf], "speeds: must be finite, got inf (value 1)"),
+    ([1000.0, 1000.0, 1000.0], "speeds: must be strictly increasing, got 1000 then 1000 (values 0 and 1)"),
+    ([0.0, 2.0, 1.0], "speeds: must be strictly increasing, got 2 then 1 (values 1 and 2)"),
+    (["fast"], "speeds: must be numbers, got ['fast']"),
+])
+def test_the_api_message_names_speeds(values, message):
+    with pytest.raises(ValueError) as error:
+        check_speeds(values)
+    assert str(error.value) == message
+
+
+def test_the_message_names_the_field_given():
+    with pytest.raises(ValueError, match=r"^--speeds: must be strictly increasing, got 1000 then 1000"):
+        check_speeds(np.linspace(1000.0, 1000.0, 5), "--speeds")
+
+
+def test_the_module_examples():
+    assert doctest.testmod(speeds_module).failed == 0
