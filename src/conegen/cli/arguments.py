@@ -11,8 +11,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.speeds import check_speeds
-
 
 class UsageError(Exception):
     """A bad command-line value; the message names the field."""
@@ -70,6 +68,8 @@ def speed_range(text: str) -> np.ndarray:
     """START:STOP:COUNT in rev/min -> COUNT speeds (rev/min), START to STOP inclusive, a
     sweep by ``check_speeds``; its message names the range typed, argparse's the option:
     "argument --speeds: 1000:1000:5: must be strictly increasing, ..."."""
+    from ..analysis.speeds import check_speeds  # the analysis package only for a sweep, which needs it anyway
+
     parts = text.split(":")
     if len(parts) != 3:
         raise argparse.ArgumentTypeError(f"expected START:STOP:COUNT (rev/min), got {text!r}")
