@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -59,6 +60,14 @@ def test_backend_auto_is_accepted_and_equals_numpy():
     for name, value in numpy_out["matrices"].items():
         np.testing.assert_allclose(auto["matrices"][name], value, rtol=1e-13,
                                    atol=1e-13 * np.abs(value).max(), err_msg=name)
+
+
+def test_the_console_script_is_the_same_command():
+    """``conegen`` (the [project.scripts] entry point, beside this Python) and ``python -m conegen``."""
+    script = Path(sys.executable).with_name("conegen")
+    assert script.exists(), "the package is installed with its console script (make .venv/.installed-stamp)"
+    result = subprocess.run([str(script), "--version"], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and result.stdout == conegen("--version").stdout == f"conegen {__version__}\n"
 
 
 def test_version_and_help():

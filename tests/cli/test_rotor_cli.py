@@ -269,6 +269,23 @@ def test_every_rotor_command_reports_a_malformed_model(tmp_path, capsys, command
     assert_one_line_error(result, f"conegen {command}: ", BAD[0][1])
 
 
+def test_a_failed_computation_is_one_line_exit_1(capsys, monkeypatch):
+    """Not bad input but a failure inside an analysis: one line naming the error, status 1;
+    CONEGEN_DEBUG=1 lets the exception through (its traceback)."""
+    from conegen import analysis
+
+    def failing(*args, **kwargs):
+        raise ArithmeticError("no convergence\nat 100 rad/s")
+
+    monkeypatch.setattr(analysis, "modes", failing)
+    result = in_process(capsys, "modes", PINNED, "--speed", "1000")
+    assert result.returncode == 1 and result.stdout == ""
+    assert result.stderr == "conegen modes: failed: ArithmeticError: no convergence at 100 rad/s\n"
+    monkeypatch.setenv("CONEGEN_DEBUG", "1")
+    with pytest.raises(ArithmeticError):
+        in_process(capsys, "modes", PINNED, "--speed", "1000")
+
+
 def test_bad_command_line_values_are_one_line_exit_2(tmp_path, capsys):
     assert_one_line_error(conegen("campbell", PINNED, "--speeds", "0:1000"), "START:STOP:COUNT")
     for args, fragment in [
