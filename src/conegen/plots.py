@@ -15,7 +15,6 @@ results of ``conegen.analysis``. Speeds are shown in rev/min; the results carry 
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
