@@ -9,6 +9,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ..rotor.system import RotorSystem
+from ..units import check_speeds
 from .eigen import blas_threads
 from .results import Campbell, CriticalSpeed, Mode
 from .roots import bracketed_root
@@ -31,9 +32,7 @@ def campbell(system: RotorSystem, speeds: Sequence[float], k: int = 12, *, order
     mode (the candidate with the largest MAC to the bracket's left shape, continued from
     the bracket's left sample) to ~1e-12 relative. ``progress(i, total)`` is called after
     each speed."""
-    speeds = np.asarray(speeds, dtype=float)
-    if speeds.ndim != 1 or speeds.size < 1 or np.any(np.diff(speeds) <= 0):
-        raise ValueError("speeds: a 1-D increasing array")
+    speeds = check_speeds(speeds)
     with blas_threads(system.free.size, "auto"):
         return _campbell(system, speeds, k, tuple(float(o) for o in orders), progress)
 
@@ -86,7 +85,7 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
                     continue
                 root, mode = _critical(sweep, speeds[i:i + 2], roots[i:i + 2, j], shapes[i, j], carried[i], order)
                 criticals.append(CriticalSpeed(float(root), order, j, mode.frequency_hz, mode.whirl))
-    criticals.sort(key=lambda c: (c.speed, c.order, c.mode))
+    criticals.sort(key=lambda c: (c.speed, c.order, c.track))
     for array in (frequency, log_dec, whirl, macs):
         array.setflags(write=False)
     speeds = speeds.copy()

@@ -7,6 +7,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ..rotor.system import RotorSystem
+from ..units import check_speeds
 from .modal import modes
 from .results import Mode, Stability
 from .roots import bracketed_root
@@ -23,9 +24,7 @@ def stability(system: RotorSystem, speeds: Sequence[float], k: int = 12, *,
     STABILITY_TOL / slope, negligible). If the first sample is already unstable the
     onset is that sample; None if every sample is stable. ``progress(i, total)`` is called
     after each sampled speed (not during the refinement)."""
-    speeds = np.asarray(speeds, dtype=float)
-    if speeds.ndim != 1 or speeds.size < 1 or np.any(np.diff(speeds) <= 0):
-        raise ValueError("speeds: a 1-D increasing array")
+    speeds = check_speeds(speeds)
 
     def lowest(speed: float) -> tuple[float, Mode]:
         result = modes(system, speed, k).modes

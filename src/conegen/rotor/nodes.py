@@ -9,6 +9,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from ..units import check_speeds
 from . import values
 
 #: Lateral DOFs of a node, in order: translations v, w and rotations B, Gamma (the element's).
@@ -78,6 +79,10 @@ class Bearing:
     def __post_init__(self) -> None:
         object.__setattr__(self, "node", values.node(self.label, self.node))
         table = self.speeds is not None
+        if table:
+            speeds = check_speeds(self.speeds, f"{self.label}: speeds (rad/s; speed_rpm in a model file)")
+            speeds.setflags(write=False)
+            object.__setattr__(self, "speeds", speeds)
         shape = (2, 2) if not table else None
         for key in ("stiffness", "damping"):
             array = np.array(getattr(self, key), dtype=float)
@@ -92,13 +97,6 @@ class Bearing:
                 raise ValueError(f"{self.label}: {key} must be finite")
             array.setflags(write=False)
             object.__setattr__(self, key, array)
-        if table:
-            speeds = np.array(self.speeds, dtype=float)
-            if speeds.ndim != 1 or speeds.size < 1 or not np.isfinite(speeds).all() or np.any(np.diff(speeds) <= 0):
-                raise ValueError(f"{self.label}: speeds must be finite and strictly increasing (speed_rpm in a model file), "
-                                 f"got {values.show(speeds.tolist())}")
-            speeds.setflags(write=False)
-            object.__setattr__(self, "speeds", speeds)
         if self.kind not in ("bearing", "seal"):
             raise ValueError(f"{self.label}: kind must be 'bearing' or 'seal' ({self.kind!r})")
 
