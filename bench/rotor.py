@@ -72,7 +72,7 @@ def make_rotor(n_elements: int) -> Rotor:
 
 
 def rotor_toml(rotor: Rotor) -> str:
-    """The model as a TOML file of conegen.model_file (SI; constant bearings)."""
+    """The model as a TOML file of conegen.rotor.model_file (SI; constant bearings)."""
     lines = ["[model]", f'name = "{rotor.name}"', 'shear = "condensed"', "",
              "[materials.steel]", f"E = {STEEL.E!r}", f"G = {STEEL.G!r}", f"rho = {STEEL.rho!r}", ""]
     for s in rotor.segments:

@@ -122,7 +122,7 @@ def test_single_element_free_end_is_the_same_from_the_12_dof_form(default):
 
 
 def test_stepped_free_end_and_frequencies_agree_with_the_rotor_layer(default):
-    """The same models through conegen.model / system.assemble (12-DOF nodal shear, a shear
+    """The same models through conegen.rotor.model / rotor.system.assemble (12-DOF nodal shear, a shear
     break at every step) and analysis.modes (condensed, every node kept)."""
     steel = ShaftMaterial.from_nu("steel", st.E, st.NU, st.RHO)
     angle, n = 45.0, 5

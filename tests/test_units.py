@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from conegen.analysis import speeds as speeds_module
+from conegen import units
 from conegen.units import check_speeds
 
 
@@ -46,4 +46,5 @@ def test_the_message_names_the_field_given():
 
 
 def test_the_module_examples():
-    assert doctest.testmod(speeds_module).failed == 0
+    result = doctest.testmod(units)
+    assert result.attempted >= 4 and result.failed == 0

@@ -21,7 +21,7 @@ import numpy as np
 
 from .analysis.results import Campbell, Mode, Response, Stability
 from .files import atomic_path
-from .system import RotorSystem
+from .rotor.system import RotorSystem
 from .units import RPM
 
 __all__ = ["PlotUnavailable", "available", "plot_campbell", "plot_mode_shape", "plot_stability", "plot_unbalance_response"]

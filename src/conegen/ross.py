@@ -131,7 +131,7 @@ def _element_class():
             self.shear_factor = shear_factor
             if lateral is None:
                 kappa = shear_factor
-                if kappa is None:  # Cowper at mid-length, as conegen.model.Segment
+                if kappa is None:  # Cowper at mid-length, as conegen.rotor.model.Segment
                     mid_o, mid_i = (odl + odr) / 2, (idl + idr) / 2
                     kappa = float(hollow_circle_shear_factor(shaft_material.nu, mid_i / mid_o))
                 cone = Cone(idl / 2, odl / 2, idr / 2, odr / 2, L)
@@ -176,7 +176,7 @@ def _element_class():
 
         def save(self, file):
             raise NotImplementedError("ConegenShaftElement: ROSS's save() rebuilds a plain ShaftElement from "
-                                      "its arguments; save the conegen model (conegen.model_file) instead")
+                                      "its arguments; save the conegen model (conegen.rotor.model_file) instead")
 
         def copy(self, **attributes):
             geometry = ("L", "idl", "odl", "idr", "odr", "axial_force")

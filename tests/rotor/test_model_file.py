@@ -1,4 +1,4 @@
-"""Rotor model files (conegen.model_file) and the matrix export (conegen.export): every
+"""Rotor model files (conegen.rotor.model_file) and the matrix export (conegen.rotor.export): every
 schema key, every error as one ValueError naming file, table and key, the examples, and
 round trips (Python-built == TOML-loaded; exported files read back by SciPy)."""
 

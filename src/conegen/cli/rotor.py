@@ -1,4 +1,4 @@
-"""The rotor commands on a TOML model file (``conegen.model_file``): ``modes``, ``campbell``,
+"""The rotor commands on a TOML model file (``conegen.rotor.model_file``): ``modes``, ``campbell``,
 ``unbalance``, ``stability``, ``static`` and ``export``. Each loads the model, runs one
 analysis, and prints the result's JSON document (``to_dict()``) or a table, with ``--plot``
 also a figure (``conegen.plots``). Speeds are in rev/min on the command line, rad/s in the
@@ -175,7 +175,7 @@ def add_commands(sub) -> None:
         """A rotor command's parser: MODEL; ``--speeds`` for a ``sweep``; ``--json`` if it
         ``has_json``; ``--plot`` (``plot`` its help) if it draws."""
         p = sub.add_parser(name, help=helptext, description=description + " SI units in the model file "
-                           "(conegen.model_file documents the schema); speeds in rev/min.")
+                           "(conegen.rotor.model_file documents the schema); speeds in rev/min.")
         p.add_argument("model", type=Path, metavar="MODEL", help="the rotor model (TOML)")
         p.set_defaults(run=run, plot=None)
         if sweep:
@@ -220,6 +220,6 @@ def add_commands(sub) -> None:
     static.add_argument("--speed", type=finite, default=0.0, metavar="RPM",
                         help="speed for speed-dependent bearings (default 0)")
     export = command("export", "write the global matrices (npz or MatrixMarket) and the DOF table", _export,
-                     "M, C, K, G, KC, KA on the full DOF set, dofs.csv and free.csv (conegen.export).", has_json=False)
+                     "M, C, K, G, KC, KA on the full DOF set, dofs.csv and free.csv (conegen.rotor.export).", has_json=False)
     export.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
     export.add_argument("--format", choices=("npz", "mtx"), default="npz")

@@ -53,7 +53,7 @@ Findings (L = 0.1 m, the report's meshes; ``tests/test_paper_elasticity.py`` che
 
 Beam element (conegen.element): one conical element, Cone(ri, Ri, rj, Rj, L) with the
 radii above at the ends, Material(E, G = E / 2 (1 + nu), rho, k) with Cowper's
-hollow-circle shear factor at mid-length radii (as ``conegen.model.Segment``), Nelson's
+hollow-circle shear factor at mid-length radii (as ``conegen.rotor.model.Segment``), Nelson's
 8 DOFs (shear coordinates condensed, ``condense_shear=True``); clamped at the small end,
 so the free-end stiffness is the (v_j, Gamma_j) block of KB + KS. Sign convention:
 Gamma = rotation about Z = dv/ds without shear (DOF_NAMES), so for a cantilever

@@ -17,8 +17,8 @@ paper's data):
   diameters of the 0-deg cone: beam-like at the fixed end), with 0.02, 0.05 and 0.2 m
   to show what depends on it.
 * Steel: E = 2.07e11 Pa, nu = 0.3 (G = E / 2.6), rho = 7833 kg/m^3; the shear factor
-  is Cowper's hollow-circle one (``conegen.model.hollow_circle_shear_factor``) at each
-  element's mid-length radii (a cylinder: its own radii), as ``conegen.model.Segment``.
+  is Cowper's hollow-circle one (``conegen.rotor.model.hollow_circle_shear_factor``) at each
+  element's mid-length radii (a cylinder: its own radii), as ``conegen.rotor.model.Segment``.
 * Radius rule of the cylinders: ``"midpoint"`` (the cone's inner and outer radii at the
   subelement's axial midpoint, the usual rule of rotor programs), or the alternative
   ``"mean_section"`` (the cylinder with the subelement's mean area and mean I).

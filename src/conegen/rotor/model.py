@@ -6,7 +6,7 @@ or cylindrical, hollow or solid) is meshed into equal elements; node k joins
 element k - 1 and element k. Everything else sits at a node (a global index), or,
 for a ``DistributedUnbalance``, along a segment (the paper's linearly varying
 mass-centre eccentricity, its vectors Qc and Qs). SI units throughout; angles in
-radians (the TOML files take degrees, ``conegen.model_file``).
+radians (the TOML files take degrees, ``conegen.rotor.model_file``).
 
 Shear coordinates (Thomas, Wilson & Wilson 1973) are held one of two ways:
 ``"condensed"`` (statically condensed per element: Nelson's 8 DOF, as ROSS) or
