@@ -105,7 +105,7 @@ def test_runtime_needs_neither_sympy_nor_jinja2() -> None:
         "sys.modules['sympy'] = None\n"
         "sys.modules['jinja2'] = None\n"
         "import conegen, conegen.audit, conegen.cli\n"
-        "assert conegen.audit.run_audit(with_layouts=False)['summary']['mismatch'] == 0\n"
+        "assert conegen.audit.run_audit(with_layouts=False).summary.mismatch == 0\n"
         "assert 'sympy' not in [m for m in sys.modules if sys.modules[m] is not None]\n"
     )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)

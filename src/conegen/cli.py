@@ -34,39 +34,35 @@ class UsageError(Exception):
 
 def _audit(args: argparse.Namespace) -> int:
     from .audit import run_audit  # the audit (and its transcriptions) only where it runs
-    from .report import audit_markdown
+    from .audit.markdown import audit_markdown
 
     report = run_audit(with_layouts=not args.no_layouts)
     if args.markdown:
         write_atomic(args.markdown, audit_markdown(report))
     if args.json_out:
-        write_atomic(args.json_out, json.dumps(report, indent=1, sort_keys=True) + "\n")
+        write_atomic(args.json_out, report.to_json())
     if args.json:
-        print(json.dumps(report, indent=1, sort_keys=True))
+        print(report.to_json(), end="")
     else:
-        summary = report["summary"]
         print("audit of the printed appendix: " +
-              ", ".join(f"{k.replace('_', '-')} {v}" for k, v in summary.items()))
-        for entry in report["entries"]:
-            if entry["status"] == "mismatch":
-                print(f"  MISMATCH {entry['id']}: {entry.get('problem', '')}")
-    return 1 if report["summary"]["mismatch"] else 0
+              ", ".join(f"{k.replace('_', '-')} {v}" for k, v in report.summary.to_dict().items()))
+        for entry in report.mismatches:
+            print(f"  MISMATCH {entry.id}: {entry.problem}")
+    return 1 if report.summary.mismatch else 0
 
 
 def _report(args: argparse.Namespace) -> int:
-    import importlib.util
+    from .paper.requirements import MissingPaperPackages, require_paper_packages
 
-    missing = [name for name in ("matplotlib", "skfem", "markdown") if importlib.util.find_spec(name) is None]
-    if missing:  # the "paper" extra
-        raise UsageError(f"needs the optional packages of conegen[paper] (pip install 'conegen[paper]'); "
-                         f"missing: {', '.join(missing)}")
+    try:
+        require_paper_packages()
+    except MissingPaperPackages as error:
+        raise UsageError(str(error)) from None
     from .paper import report
-    from .report import audit_markdown
 
     results = report.write(args.out, cache=args.cache, recompute=args.recompute)
-    write_atomic(args.out / "audit.md", audit_markdown(results["audit"]))
-    print(f"wrote {args.out}: report.md, report.html, results.json, audit.md and the figures")
-    return 1 if results["audit"]["summary"]["mismatch"] else 0
+    print(f"wrote {args.out}: report.md, report.html, results.json, audit.json, audit.md and the figures")
+    return 1 if results.audit.summary.mismatch else 0
 
 
 def _element(args: argparse.Namespace) -> int:

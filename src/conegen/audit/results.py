@@ -313,10 +313,14 @@ class AuditReport:
     def mismatches(self) -> tuple[AuditedLine, ...]:
         return tuple(e for e in self.entries if e.status == "mismatch")
 
+    def counts_dict(self) -> dict:
+        """The line counts of ``to_dict()``: ``summary`` and ``summary_by_group``."""
+        return {"summary": self.summary.to_dict(),
+                "summary_by_group": {g.group: g.counts.to_dict() for g in self.summary_by_group}}
+
     def to_dict(self) -> dict:
         """The JSON document (audit.json)."""
-        data = {"entries": [e.to_dict() for e in self.entries], "summary": self.summary.to_dict(),
-                "summary_by_group": {g.group: g.counts.to_dict() for g in self.summary_by_group},
+        data = {"entries": [e.to_dict() for e in self.entries], **self.counts_dict(),
                 "corrections": self.corrections.to_dict(), "misprints": [m.to_dict() for m in self.misprints],
                 "listings": [item.to_dict() for item in self.listings],
                 "not_audited": [item.to_dict() for item in self.not_audited],

@@ -1,7 +1,9 @@
 """The main job's report (``make``, ``conegen report``): the paper's three numerical examples
 reproduced against references built without the element, and the audit, written to one
 folder as ``report.md``, ``report.html`` (self-contained: figures embedded), the PNG
-figures and ``results.json`` (every number the report shows).
+figures, ``results.json`` (every number the report shows), and the audit's ``audit.json``
+(``AuditReport.to_dict()``) and ``audit.md``: the one writer of the folder, from one run
+of the audit.
 
 Stages, each a module with one job: ``conegen.audit`` (the printed appendix against the
 derivation), ``chimney`` (Example 1, Table 1, against ``spectral``), ``stepped`` (Example 2,
@@ -19,10 +21,14 @@ import math
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from ..audit import AuditReport, run_audit
+from ..audit.markdown import audit_markdown, audit_summary_markdown
+from ..coefficients import load_tables, raw_tables
 from ..files import write_atomic
 from . import chimney, elasticity, stepped
 
@@ -70,12 +76,22 @@ def _json_ready(value):
 
 # --------------------------------------------------------------------------- running the examples
 
+@dataclass(frozen=True)
+class Results:
+    """What the report shows: the audit, Example 1, Example 2 at every length and at the default one,
+    Example 3 at each of ``ELASTICITY_LENGTHS``."""
+
+    audit: AuditReport
+    chimney: chimney.ChimneyStudy
+    stepped: tuple[stepped.SteppedResult, ...]
+    stepped_default: stepped.SteppedResult
+    elasticity: tuple[elasticity.ElasticityComparison, ...]
+
+
 def run(out: Path, *, cache: Path, recompute: bool = False, progress: Progress | None = None,
-        elasticity_options: dict | None = None) -> dict:
+        elasticity_options: dict | None = None) -> Results:
     """Run the audit and the three examples, write the figures into ``out``; the results.
     ``elasticity_options`` go to ``elasticity.study`` (e.g. a coarser ``mesh`` for tests)."""
-    from ..audit import run_audit
-
     progress = progress if progress is not None else Progress(STAGES)
     out.mkdir(parents=True, exist_ok=True)
     progress.stage("audit of the printed appendix")
@@ -90,32 +106,29 @@ def run(out: Path, *, cache: Path, recompute: bool = False, progress: Progress |
     stepped.plot_lengths(stepped_results, out / FIGURES["lengths"])
     progress.stage("Example 3: one beam element vs 3D elasticity (scikit-fem), "
                    f"L = {', '.join(f'{L:g}' for L in ELASTICITY_LENGTHS)} m")
-    elastic = [elasticity.study(length, cache=cache / "elasticity", recompute=recompute, progress=progress.note,
-                                **(elasticity_options or {})) for length in ELASTICITY_LENGTHS]
+    elastic = tuple(elasticity.study(length, cache=cache / "elasticity", recompute=recompute, progress=progress.note,
+                                **(elasticity_options or {})) for length in ELASTICITY_LENGTHS)
     elasticity.figure(elastic[0], out / FIGURES["fig8"])
     elasticity.convergence_figure(elastic[0], out / FIGURES["fig8_convergence"])
-    return {"audit": audit, "chimney": chimney_study, "stepped": stepped_results, "stepped_default": default,
-            "elasticity": elastic}
+    return Results(audit=audit, chimney=chimney_study, stepped=stepped_results, stepped_default=default,
+                   elasticity=elastic)
 
 
-def results_json(results: dict) -> dict:
+def results_json(results: Results) -> dict:
     """``results.json``: every number the report shows (the schema of the report's issue, plus
     the other lengths, the audit summary and the references' own accuracy)."""
-    stepped_default = json.loads(results["stepped_default"].to_json())
-    stepped_default["lengths"] = [json.loads(r.to_json()) for r in results["stepped"]]
-    elastic = [r.to_json() for r in results["elasticity"]]
-    audit = results["audit"]
-    from ..coefficients import load_tables
-
+    stepped_default = json.loads(results.stepped_default.to_json())
+    stepped_default["lengths"] = [json.loads(r.to_json()) for r in results.stepped]
+    elastic = [r.to_json() for r in results.elasticity]
     generated = [{"matrix": name, "title": table.title, "constant": table.constant, "l_power": table.l_power,
                   "denominator": table.denominator, "nonzero_entries": len(table.entries)}
                  for name, table in load_tables().items()]
     return _json_ready({
         "generated": generated,
-        "chimney": results["chimney"].to_json(),
+        "chimney": results.chimney.to_json(),
         "stepped_cylinders": stepped_default,
         "elasticity": {**elastic[0], "lengths": elastic},
-        "audit": {"summary": audit["summary"], "summary_by_group": audit.get("summary_by_group")},
+        "audit": results.audit.counts_dict(),
     })
 
 
@@ -271,20 +284,30 @@ def _elasticity_section(results: list, image: Callable[[str], str]) -> list[str]
     return out
 
 
-def document(results: dict, image: Callable[[str], str]) -> str:
-    """The report in Markdown; ``image(name)`` gives the link target of a figure."""
-    from ..report import audit_summary_markdown, generated_markdown
+def generated_markdown() -> str:
+    """What was generated: one row per matrix with its prefactor and nonzero count."""
+    out = ["## Generated matrices", "",
+           "Element: conical Timoshenko rotor element of Greenhill, Bickford & Nelson (1985), "
+           f"{len(raw_tables()['dofs'])} DOF (generated/, regenerated and checked by `make`).", "",
+           "| matrix | title | prefactor | nonzero entries (of 144, or 12) |", "|---|---|---|---|"]
+    for name, table in load_tables().items():
+        out.append(f"| {name} | {table.title} | {table.constant} l^{table.l_power} / "
+                   f"{table.denominator} | {len(table.entries)} |")
+    return "\n".join(out) + "\n"
 
+
+def document(results: Results, image: Callable[[str], str]) -> str:
+    """The report in Markdown; ``image(name)`` gives the link target of a figure."""
     out = ["# conegen report: the conical element of Greenhill, Bickford & Nelson (1985)", "",
            "The paper's three numerical examples reproduced with conegen's public API, each against a "
            "reference built without the element, and the audit of the printed appendix. Every number "
            "below is in results.json beside this file; what is not the paper's data (the chimney, the "
            "cones' length, Table 2) is said where it is used.", "",
            generated_markdown(), "",
-           audit_summary_markdown(results["audit"]), "",
-           *_chimney_section(results["chimney"], image),
-           *_stepped_section(results["stepped"], results["stepped_default"], image),
-           *_elasticity_section(results["elasticity"], image)]
+           audit_summary_markdown(results.audit), "",
+           *_chimney_section(results.chimney, image),
+           *_stepped_section(results.stepped, results.stepped_default, image),
+           *_elasticity_section(results.elasticity, image)]
     return "\n".join(out).rstrip() + "\n"
 
 
@@ -302,13 +325,14 @@ def html_document(markdown_text: str, title: str) -> str:
 
 
 def write(out: Path, *, cache: Path, recompute: bool = False, progress: Progress | None = None,
-          elasticity_options: dict | None = None) -> dict:
-    """Run everything and write ``out``/report.md, report.html, results.json and the figures."""
+          elasticity_options: dict | None = None) -> Results:
+    """Run everything and write ``out``/report.md, report.html, results.json, audit.json, audit.md and the
+    figures (report.html last: ``make`` takes it for the whole folder)."""
     out = Path(out)
     progress = progress if progress is not None else Progress(STAGES)
     results = run(out, cache=Path(cache), recompute=recompute, progress=progress,
                   elasticity_options=elasticity_options)
-    progress.stage(f"writing {out}/report.md, report.html, results.json")
+    progress.stage(f"writing {out}/report.md, report.html, results.json, audit.json, audit.md")
     text = document(results, image=lambda name: name)
 
     def embedded(name: str) -> str:
@@ -316,6 +340,8 @@ def write(out: Path, *, cache: Path, recompute: bool = False, progress: Progress
 
     html = html_document(document(results, image=embedded), "conegen report")
     write_atomic(out / "results.json", (json.dumps(results_json(results), indent=1, sort_keys=True) + "\n").encode())
+    write_atomic(out / "audit.json", results.audit.to_json().encode("utf-8"))
+    write_atomic(out / "audit.md", audit_markdown(results.audit).encode("utf-8"))
     write_atomic(out / "report.md", text.encode("utf-8"))
     write_atomic(out / "report.html", html.encode("utf-8"))
     return results
