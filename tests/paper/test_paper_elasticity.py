@@ -15,6 +15,8 @@ import pytest
 
 from conegen.model import hollow_circle_shear_factor
 from conegen.paper import elasticity as el
+from conegen.paper.elasticity import cache as elasticity_cache
+from conegen.paper.elasticity import convergence as elasticity_convergence
 
 #: Quarter-model levels (4, 2, 1), (8, 2, 2), (16, 2, 4): about 1 s per cone.
 COARSE = el.MeshSpec(axial=4, circumferential=2, radial=1, levels=3)
@@ -110,8 +112,8 @@ def test_solid_against_the_harmonic_solution(angle):
     elements per quarter (measured <= 1.3e-4), and that difference falls as nth^-4 (at least
     8-fold from two to four elements)."""
     geometry = el.ConeGeometry(angle, 0.1)
-    reference = np.array(el._terms(el.harmonic_flexibility(geometry, E, NU, 8, 2).stiffness))
-    error = {n: np.abs(np.array(el._terms(el.solid_flexibility(geometry, E, NU, 8, n, 2).stiffness)) / reference - 1)
+    reference = np.array(el.stiffness_terms(el.harmonic_flexibility(geometry, E, NU, 8, 2).stiffness))
+    error = {n: np.abs(np.array(el.stiffness_terms(el.solid_flexibility(geometry, E, NU, 8, n, 2).stiffness)) / reference - 1)
              for n in (2, 4)}
     assert np.all(error[4] < 3e-4), error
     assert np.all(error[4] < error[2] / 8), error
@@ -177,7 +179,7 @@ def test_cache_hit_and_recompute(coarse_study, monkeypatch):
     assert first.from_cache == (False, False)
     calls = []
     solve = el.solid_flexibility
-    monkeypatch.setattr(el, "solid_flexibility", lambda *a: calls.append(a) or solve(*a))
+    monkeypatch.setattr(elasticity_convergence, "solid_flexibility", lambda *a: calls.append(a) or solve(*a))
     again = el.study(0.1, (0.0, 45.0), mesh=COARSE, harmonic=(32, 8), cache=cache)
     assert again.from_cache == (True, True) and not calls
     assert _numbers(again) == _numbers(first)
@@ -206,7 +208,7 @@ def test_cache_key_changes_with_every_input(monkeypatch):
                dict(base, mesh=el.MeshSpec(4, 3, 1)), dict(base, harmonic=None), dict(base, harmonic=(64, 16))]
     keys = {el.cache_key(**inputs) for inputs in changed}
     assert key not in keys and len(keys) == len(changed)
-    monkeypatch.setattr(el, "SOLVER_VERSION", el.SOLVER_VERSION + 1)
+    monkeypatch.setattr(elasticity_cache, "SOLVER_VERSION", el.SOLVER_VERSION + 1)
     assert el.cache_key(**base) != key
 
 

@@ -1,7 +1,7 @@
 """The main job's report (conegen.paper.report, ``conegen report``, ``make``): the files, the
 results.json schema of the report's issue, the self-contained HTML, and that the numbers the
 report shows are those of results.json. The elasticity part runs on a coarse mesh here (its
-own convergence is tested in tests/test_paper_elasticity.py); everything else as ``make``."""
+own convergence is tested in tests/paper/test_paper_elasticity.py); everything else as ``make``."""
 
 from __future__ import annotations
 
@@ -16,7 +16,9 @@ import numpy as np
 import pytest
 
 from conegen import cli
+from conegen.audit.markdown import audit_markdown
 from conegen.paper import elasticity, report, stepped
+from conegen.paper.requirements import paper_requirements
 
 COARSE = {"mesh": elasticity.MeshSpec(axial=2, circumferential=2, radial=1, levels=3), "harmonic": (16, 4)}
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -37,7 +39,7 @@ def _images(markdown: str) -> list[str]:
 
 def test_files_figures_and_progress(written):
     out, _, progress = written
-    for name in ("report.md", "report.html", "results.json"):
+    for name in ("report.md", "report.html", "results.json", "audit.json", "audit.md"):
         assert (out / name).stat().st_size > 0, name
     images = _images((out / "report.md").read_text())
     expected = set(report.FIGURES.values()) | {f"fig{n}_{t}.png" for n, t in
@@ -99,7 +101,7 @@ def test_report_numbers_come_from_results(written):
     data = json.loads((out / "results.json").read_text())
     for f in data["chimney"]["reference_hz"]:
         assert f"| {f:.6g} |" in text
-    default = results["stepped_default"]
+    default = results.stepped_default
     for term in ("K11", "K12", "K22"):
         assert f"{default.ratio(term)[-1, -1]:.3f} (60 deg)" in text
     for value in data["elasticity"]["K22_ratio"]:
@@ -138,15 +140,49 @@ def test_html_is_self_contained(written):
 
 def test_stepped_figures_follow_the_default_length(written):
     _, results, _ = written
-    assert results["stepped_default"].length_m == stepped.DEFAULT_LENGTH
+    assert results.stepped_default.length_m == stepped.DEFAULT_LENGTH
 
 
-def test_cli_names_missing_optional_packages(monkeypatch, capsys, tmp_path):
-    import importlib.util
+def test_the_audit_files_are_those_of_the_one_run(written):
+    """audit.json is the report's own audit (``to_dict()``), audit.md its Markdown, and results.json
+    carries its counts: one run of the audit feeds every file of the folder."""
+    out, results, _ = written
+    assert json.loads((out / "audit.json").read_text()) == results.audit.to_dict()
+    assert (out / "audit.json").read_text() == results.audit.to_json()
+    assert (out / "audit.md").read_text() == audit_markdown(results.audit)
+    data = json.loads((out / "results.json").read_text())
+    assert data["audit"]["summary"] == results.audit.summary.to_dict()
+    assert data["audit"]["summary_by_group"]["entries"] == results.audit.group_counts("entries").to_dict()
+    assert results.audit.layouts is not None and f"{results.audit.summary.exact} |" in (out / "report.md").read_text()
 
-    real = importlib.util.find_spec
-    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "skfem" else real(name, *a))
+
+def test_paper_requirements_are_the_paper_extra():
+    """The check reads pyproject.toml's ``paper`` extra from conegen's installed metadata."""
+    import tomllib
+    from pathlib import Path
+
+    pyproject = tomllib.loads((Path(__file__).resolve().parents[2] / "pyproject.toml").read_text(encoding="utf-8"))
+    extra = pyproject["project"]["optional-dependencies"]["paper"]
+    assert paper_requirements() == [re.match(r"[A-Za-z0-9._-]+", r).group(0) for r in extra]
+    assert paper_requirements() == ["matplotlib", "scikit-fem", "markdown"]
+
+
+@pytest.mark.parametrize("absent", [("scikit-fem",), ("matplotlib", "markdown")])
+def test_cli_names_missing_optional_packages(monkeypatch, capsys, tmp_path, absent):
+    """Without a package of the paper extra, `conegen report` names it and the extra in one line,
+    exit status 2, before writing anything."""
+    from importlib import metadata
+
+    real = metadata.distribution
+
+    def distribution(name):
+        if name in absent:
+            raise metadata.PackageNotFoundError(name)
+        return real(name)
+
+    monkeypatch.setattr(metadata, "distribution", distribution)
     assert cli.main(["report", "--out", str(tmp_path / "r")]) == 2
-    err = capsys.readouterr().err
-    assert "conegen[paper]" in err and "skfem" in err and len(err.strip().splitlines()) == 1
+    captured = capsys.readouterr()
+    assert captured.err == f"conegen report: needs {', '.join(absent)} (pip install 'conegen[paper]')\n"
+    assert captured.out == ""
     assert not (tmp_path / "r").exists()

@@ -11,7 +11,7 @@ from threadpoolctl import threadpool_limits
 
 from ...element import Cone
 from .geometry import ANGLES_DEG, DEFAULT_LENGTH, LENGTHS, NU, RHO, RULES, SUBELEMENTS, E, G, cone_table
-from .models import (cantilever, cone_elements, cylinders, exact_free_end_stiffness, free_end, frequencies,
+from .models import (cantilever, cone_elements, cylinder_elements, exact_free_end_stiffness, free_end, frequencies,
                      plane_matrices)
 
 #: Elements of the converged cone (frequency reference): f1, f2 within 1e-4 of 128 elements (2e-4 at 0.2 m).
@@ -135,7 +135,7 @@ def stepped_comparison(length: float = DEFAULT_LENGTH, rule: str = "midpoint",
     stepped, cone, exact, constant_k, stepped_nodes, cone_nodes = [], [], [], [], [], []
     with threadpool_limits(limits=1, user_api="blas"):  # small dense problems: threads only cost
         for angle in angles_deg:
-            chains = _batch([cylinders(angle, length, n, rule) for n in n_values]
+            chains = _batch([cylinder_elements(angle, length, n, rule) for n in n_values]
                             + [cone_elements(angle, length, n) for n in n_values]
                             + [cone_elements(angle, length, 1), cone_elements(angle, length, CONVERGED_ELEMENTS)])
             cylinders, cones = chains[:len(n_values)], chains[len(n_values):2 * len(n_values)]

@@ -54,7 +54,7 @@ def cone_elements(angle_deg: float, length: float, m: int) -> tuple[Cone, np.nda
     return Cone(r[:-1], R[:-1], r[1:], R[1:], length / m), shear_factor(rm, Rm)
 
 
-def cylinders(angle_deg: float, length: float, n: int, rule: str) -> tuple[Cone, np.ndarray]:
+def cylinder_elements(angle_deg: float, length: float, n: int, rule: str) -> tuple[Cone, np.ndarray]:
     r, R = cylinder_radii(angle_deg, length, n, rule)
     return Cone.cylinder(r, R, length / n), shear_factor(r, R)
 
