@@ -14,6 +14,10 @@ STAMP  := $(VENV)/.installed-stamp
 COMPILE = $(PY) -m compileall -q src generated
 REPORT := build/report
 CACHE  := build/cache
+# The report's inputs by content (the package, generated/, pyproject.toml): this file is rewritten only
+# when one of their hashes changes, so a second `make` with nothing changed skips the report
+# (`make generate` swaps in generated/ with the same bytes and new times: times prove nothing).
+REPORT_INPUTS := build/report-inputs.sha256
 # The verification `make` runs: every kernel (NumPy, C) against exact rational evaluation of the
 # symbolic matrices and against independent quadrature, and the cylinder / Euler-Bernoulli limits
 # (the comparisons with ROSS, a test dependency, run in `make test`).
@@ -23,7 +27,7 @@ DERIVE_REQUIREMENTS = $(shell $(PYTHON) -c "import tomllib; print(' '.join(repr(
 
 .PHONY: all generate check-generated audit verify report test bench clean
 
-all: generate audit verify report
+all: generate verify report
 
 $(PY):
 	$(PYTHON) -m venv --without-pip $(VENV)
@@ -51,18 +55,30 @@ generate: $(DERIVE)
 check-generated: $(DERIVE)
 	$(PY) -m derive check
 
+# The audit alone: its summary on the terminal, exit status 1 on a mismatch. `make` runs the audit
+# once, inside the report, which writes audit.json and audit.md with the rest.
 audit: $(MAIN)
-	mkdir -p $(REPORT)
-	$(VENV)/bin/conegen audit --json-out $(REPORT)/audit.json
+	$(VENV)/bin/conegen audit
 
 verify: $(MAIN)
 	$(PY) -m derive check
 	$(PY) -m pytest -q -p no:cacheprovider -m "not ross" $(VERIFY_TESTS)
 
-# The paper's three examples and the audit: build/report/ (report.md, report.html, results.json,
-# figures). The elasticity solves are cached in $(CACHE); `make report RECOMPUTE=1` redoes them.
-report: $(MAIN)
-	$(VENV)/bin/conegen report --out $(REPORT) --cache $(CACHE) $(if $(RECOMPUTE),--recompute)
+$(REPORT_INPUTS): FORCE
+	@mkdir -p $(@D)
+	@find src/conegen generated pyproject.toml -type f ! -name '*.pyc' | LC_ALL=C sort | xargs sha256sum > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
+
+# The audit and the paper's three examples, one run of each: build/report/ (report.md, report.html,
+# results.json, audit.json, audit.md, figures; report.html last, so it stands for the folder), redone
+# only when an input changed or after a failure. The elasticity solves are cached in $(CACHE) by
+# their inputs; `make report RECOMPUTE=1` redoes them.
+report: $(REPORT)/report.html
+
+$(REPORT)/report.html: $(REPORT_INPUTS) $(MAIN) $(if $(RECOMPUTE),FORCE)
+	$(VENV)/bin/conegen report --out $(REPORT) --cache $(CACHE) $(if $(RECOMPUTE),--recompute) || { rm -f $@; exit 1; }
+
+FORCE:
 
 test: $(STAMP)
 	$(PY) -m derive check
