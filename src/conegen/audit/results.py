@@ -7,7 +7,7 @@ derived from the audited lines, so each fact has one home; ``to_dict()`` writes 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from fractions import Fraction
 
 from .transcription import GROUPS, STATUSES
@@ -127,8 +127,8 @@ class StatusCounts:
         return sum(self.to_dict().values())
 
     def to_dict(self) -> dict[str, int]:
-        return {"exact": self.exact, "ocr_corrected": self.ocr_corrected, "illegible": self.illegible,
-                "systematic": self.systematic, "misprint": self.misprint, "mismatch": self.mismatch}
+        """The counts by field name, in the order of ``STATUSES``."""
+        return asdict(self)
 
 
 @dataclass(frozen=True)
@@ -149,10 +149,6 @@ class CorrectionCounts:
     index_glyph: int
     all_necessary: bool
 
-    def to_dict(self) -> dict:
-        return {"total": self.total, "by_status": self.by_status.to_dict(), "index_glyph": self.index_glyph,
-                "all_necessary": self.all_necessary}
-
 
 @dataclass(frozen=True)
 class Misprint:
@@ -170,12 +166,9 @@ class Misprint:
 class Listing:
     """A listing with a documented transformation (the transcription's ``[[listing]]``)."""
 
-    matrix: str
-    transform: str
-    note: str
-
-    def to_dict(self) -> dict:
-        return {"matrix": self.matrix, "transform": self.transform, "note": self.note}
+    matrix: str  # the derived matrix the listing shows
+    transform: str  # "coriolis": the listing is P = 2 [N][matrix] (``layouts.derived_entry``)
+    note: str  # why the transcription reads it so
 
 
 @dataclass(frozen=True)
@@ -183,11 +176,8 @@ class ContextLine:
     """A transcribed line that is context, not a claim (not audited)."""
 
     id: str
-    printed: str
-    note: str
-
-    def to_dict(self) -> dict:
-        return {"id": self.id, "printed": self.printed, "note": self.note}
+    printed: str  # the verbatim OCR
+    note: str  # what the line is and why nothing is held against it
 
 
 @dataclass(frozen=True)
@@ -321,9 +311,9 @@ class AuditReport:
     def to_dict(self) -> dict:
         """The JSON document (audit.json)."""
         data = {"entries": [e.to_dict() for e in self.entries], **self.counts_dict(),
-                "corrections": self.corrections.to_dict(), "misprints": [m.to_dict() for m in self.misprints],
-                "listings": [item.to_dict() for item in self.listings],
-                "not_audited": [item.to_dict() for item in self.not_audited],
+                "corrections": asdict(self.corrections), "misprints": [m.to_dict() for m in self.misprints],
+                "listings": [asdict(item) for item in self.listings],
+                "not_audited": [asdict(item) for item in self.not_audited],
                 "unprinted": {item.matrix: item.to_dict() for item in self.unprinted}}
         if self.layouts is not None:
             data["layouts"] = self.layouts.to_dict()
