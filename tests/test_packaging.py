@@ -5,7 +5,9 @@ less the VCS/CI plumbing (dot files: .gitignore, .ci/) -- so that pytest runs on
 the unpacked sdist exactly as on a clone: tests/conftest.py, tests/reference/,
 tests/c/driver.c, derive/ with its templates, bench/, generated/, the Makefile.
 The wheel holds the packages conegen, conegen.data and conegen.generated and
-nothing else (no tests/, derive/, bench/).
+nothing else (no tests/, derive/, bench/). Installed into a fresh environment with
+its base dependencies only, its ``conegen report`` names the missing packages of the
+``paper`` extra in one line.
 
 Everything is built with the build-system backend (``setuptools.build_meta``, in
 a subprocess with cwd = the source tree) into tmp directories; the egg-info and
@@ -24,6 +26,7 @@ import sys
 import tarfile
 import textwrap
 import tomllib
+import venv
 import zipfile
 from pathlib import Path, PurePosixPath
 from types import SimpleNamespace
@@ -225,3 +228,23 @@ def test_wheel_holds_only_the_runtime_packages(sdist):
             f"{wheel}: missing {sorted(expected - runtime)}, extra {sorted(runtime - expected)}")
         contents[wheel.parent.name] = names
     assert contents["wheel-tree"] == contents["wheel-sdist"]
+
+
+def test_installed_wheel_names_the_missing_paper_extra(sdist, tmp_path):
+    """A fresh environment with the wheel and its base dependencies (no extra): `conegen report`
+    fails with one line naming the paper extra's packages and the install command, exit 2, and
+    writes nothing."""
+    wheel = build("wheel", ROOT, sdist.base / "wheel-install", sdist.base / "scratch-install")
+    environment = tmp_path / "fresh"
+    venv.EnvBuilder(with_pip=True).create(environment)
+    python = environment / "bin" / "python"
+    installed = subprocess.run([python, "-m", "pip", "install", "--quiet", "--no-compile", wheel],
+                               env=quiet_env(), capture_output=True, text=True, timeout=600, check=False)
+    assert installed.returncode == 0, installed.stdout[-3000:] + installed.stderr[-3000:]
+    out = tmp_path / "report"
+    result = subprocess.run([environment / "bin" / "conegen", "report", "--out", out], cwd=tmp_path,
+                            env=quiet_env(), capture_output=True, text=True, timeout=120, check=False)
+    assert (result.returncode, result.stdout) == (2, ""), result.stderr
+    assert result.stderr == ("conegen report: needs matplotlib, scikit-fem, markdown "
+                             "(pip install 'conegen[paper]')\n")
+    assert not out.exists()
