@@ -179,7 +179,7 @@ def _chimney_section(study: chimney.ChimneyStudy, image: Callable[[str], str]) -
            f"collocation (`conegen.paper.spectral`, {study.reference_points} intervals; doubling them "
            f"changes no frequency by more than {study.reference_change:.1e} relative). It reproduces the "
            "uniform Timoshenko cantilever's frequency equation and the Bessel-function solution of a "
-           "tapered Euler-Bernoulli cantilever to ~1e-12 (tests/test_paper_chimney.py).", "",
+           "tapered Euler-Bernoulli cantilever to ~1e-12 (tests/paper/test_paper_chimney.py).", "",
            "### Table 1 (substitute chimney), nodal shear coordinates (the default)", "",
            chimney.table_markdown(study, "nodal"), "",
            "### Table 1 (substitute chimney), condensed shear (Nelson's 8 DOFs, as ROSS)", "",

@@ -39,7 +39,7 @@ Elasticity model (the definitions are prescribed, not the paper's, whose text is
   on a fine 9-node quadrilateral mesh of the (x, r) meridian section with the same
   grading (``harmonic_flexibility``).
 
-Findings (L = 0.1 m, the report's meshes; ``tests/test_paper_elasticity.py`` checks the method):
+Findings (L = 0.1 m, the report's meshes; ``tests/paper/test_paper_elasticity.py`` checks the method):
 
 * The tube (0 deg) is within 0.6 % of the element, i.e. of the Timoshenko cantilever:
   the full clamp's end effect, which falls as 1 / L. With the taper the element / solid

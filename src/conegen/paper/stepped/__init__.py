@@ -35,7 +35,7 @@ Elements are Nelson's 8-DOF form (shear coordinates statically condensed per ele
 end is clamped (v, w, B, Gamma; its shear strain V / (k G A) stays free). At zero speed
 the bending planes decouple; the XY plane (v, Gamma) is used.
 
-Findings (measured; ``tests/test_paper_stepped.py``):
+Findings (measured; ``tests/paper/test_paper_stepped.py``):
 
 * The cubic conical element is exact only at zero taper. Otherwise its free-end
   stiffness is a Ritz upper bound of the exact beam's (``exact_free_end_stiffness``:
