@@ -113,8 +113,8 @@ def test_solid_against_the_harmonic_solution(angle):
     8-fold from two to four elements)."""
     geometry = el.ConeGeometry(angle, 0.1)
     reference = np.array(el.stiffness_terms(el.harmonic_flexibility(geometry, E, NU, 8, 2).stiffness))
-    error = {n: np.abs(np.array(el.stiffness_terms(el.solid_flexibility(geometry, E, NU, 8, n, 2).stiffness)) / reference - 1)
-             for n in (2, 4)}
+    error = {n: np.abs(np.array(el.stiffness_terms(el.solid_flexibility(geometry, E, NU, 8, n, 2).stiffness))
+                       / reference - 1) for n in (2, 4)}
     assert np.all(error[4] < 3e-4), error
     assert np.all(error[4] < error[2] / 8), error
 

@@ -86,8 +86,8 @@ def study(length: float = DEFAULT_LENGTH, angles_deg: Sequence[float] = ANGLES_D
     studies, elements, hits = [], [], []
     for angle in angles_deg:
         geometry = ConeGeometry(float(angle), float(length))
-        levels, references, hit = cached_cone(geometry, young, nu, mesh, harmonic, None if cache is None else Path(cache),
-                                        recompute)
+        levels, references, hit = cached_cone(geometry, young, nu, mesh, harmonic,
+                                              None if cache is None else Path(cache), recompute)
         studies.append(convergence(float(angle), levels, references))
         elements.append(stiffness_terms(element_stiffness(geometry, young, nu)))
         hits.append(hit)
