@@ -107,7 +107,7 @@ def run(out: Path, *, cache: Path, recompute: bool = False, progress: Progress |
     progress.stage("Example 3: one beam element vs 3D elasticity (scikit-fem), "
                    f"L = {', '.join(f'{L:g}' for L in ELASTICITY_LENGTHS)} m")
     elastic = tuple(elasticity.study(length, cache=cache / "elasticity", recompute=recompute, progress=progress.note,
-                                **(elasticity_options or {})) for length in ELASTICITY_LENGTHS)
+                                     **(elasticity_options or {})) for length in ELASTICITY_LENGTHS)
     elasticity.figure(elastic[0], out / FIGURES["fig8"])
     elasticity.convergence_figure(elastic[0], out / FIGURES["fig8_convergence"])
     return Results(audit=audit, chimney=chimney_study, stepped=stepped_results, stepped_default=default,
@@ -263,7 +263,7 @@ def _stepped_section(results: tuple, default, image: Callable[[str], str]) -> li
     return out
 
 
-def _elasticity_section(results: list, image: Callable[[str], str]) -> list[str]:
+def _elasticity_section(results: tuple, image: Callable[[str], str]) -> list[str]:
     main = results[0]
     data = main.to_json()
     out = ["## Example 3: one beam element versus 3D elasticity (Fig. 8)", "",
