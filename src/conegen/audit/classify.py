@@ -17,10 +17,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from .checks import check_entry, check_line
 from .layouts import ADOPTED
 from .misprints import misprint_holds
-from .results import AuditedLine, SystematicCorrection, TextualCorrection
+from .results import AuditedLine, Correction, SystematicCorrection, TextualCorrection
 from .transcription import GROUPS, apply_corrections
 
 _SYSTEMATIC_NOTE = "the listing is 2 [N][MT]: see the listing note"
@@ -39,7 +41,7 @@ def audit_line(line: dict, transforms: dict[str, str]) -> AuditedLine:
     illegible = "illegible" in line
     corrected = apply_corrections(reading, corrections)
 
-    def verdict(status: str, found: list = (), problem: str | None = None) -> AuditedLine:
+    def verdict(status: str, found: Sequence[Correction] = (), problem: str | None = None) -> AuditedLine:
         return AuditedLine(id=line["id"], printed=line["printed"], matrix=line.get("matrix", line["kind"]),
                            kind=line["kind"], group=GROUPS[line["kind"]], reading=reading,
                            corrected_reading=corrected, status=status, corrections=tuple(found),
