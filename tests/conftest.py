@@ -24,7 +24,7 @@ for _p in (str(TESTS), str(ROOT)):
 
 @lru_cache(maxsize=None)
 def element_matrices():
-    """``{name: ElementMatrix}`` for MT, MR, G, KB, KS, KA, KCB, KCS, Qc, Qs (built once)."""
+    """``{name: ElementMatrix}`` for every matrix and vector of the derivation (built once)."""
     from derive.representation import build_all
 
     return {m.name: m for m in build_all()}

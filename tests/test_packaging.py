@@ -4,7 +4,7 @@ The sdist (MANIFEST.in) holds every source file of the tree -- what git tracks,
 less the VCS/CI plumbing (dot files: .gitignore, .ci/) -- so that pytest runs on
 the unpacked sdist exactly as on a clone: tests/conftest.py, tests/reference/,
 tests/c/driver.c, derive/ with its templates, bench/, generated/, the Makefile.
-The wheel holds the packages conegen, conegen.data and conegen.generated and
+The wheel holds the runtime packages (conegen and its layers, conegen.data, conegen.generated) and
 nothing else (no tests/, derive/, bench/). Installed into a fresh environment with
 its base dependencies only, its ``conegen report`` names the missing packages of the
 ``paper`` extra in one line.
@@ -33,9 +33,11 @@ from types import SimpleNamespace
 
 import pytest
 
+import conegen
+
 ROOT = Path(__file__).resolve().parents[1]
 PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
-DIST = f"{PROJECT['name']}-{PROJECT['version']}"
+DIST = f"{PROJECT['name']}-{conegen.__version__}"  # the version's one home (pyproject: dynamic)
 
 # What the tests, the derivation check and the benchmarks need (a floor; the
 # exact comparison with the tree is in test_sdist_is_the_source_tree).
@@ -200,7 +202,8 @@ def test_unpacked_sdist_collects_the_same_tests(sdist):
         tree_ids = collected(in_tree, "the source tree")
     finally:
         sdist_ids = collected(in_sdist, "the unpacked sdist")
-    assert all(i.startswith("tests/") for i in tree_ids), "the tree's run collected outside tests/"
+    assert all(i.startswith(("tests/", "bench/")) for i in tree_ids), "the tree's run collected outside tests/, bench/"
+    assert any(i.startswith("bench/") for i in tree_ids), "the benchmarks' tests were not collected"
     only_tree = sorted(set(tree_ids) - set(sdist_ids))
     only_sdist = sorted(set(sdist_ids) - set(tree_ids))
     assert len(sdist_ids) == len(tree_ids) and not only_tree and not only_sdist, (

@@ -35,4 +35,4 @@ __all__ = [
     "iter_element_matrices",
     "load_tables",
 ]
-__version__ = "0.1.0"
+__version__ = "0.2.0"

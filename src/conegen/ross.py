@@ -51,7 +51,7 @@ import functools
 import numpy as np
 
 from .element import Cone, Material, element_matrices
-from .rotor.model import Rotor, Segment, ShaftMaterial, hollow_circle_shear_factor
+from .rotor.model import Bearing, Rotor, Segment, ShaftMaterial, hollow_circle_shear_factor
 
 __all__ = ["shaft_elements", "to_ross_rotor", "ross_unbalance", "ross_material", "ConegenShaftElement",
            "LATERAL", "to_ross_lateral", "from_ross_lateral"]
@@ -271,6 +271,9 @@ def to_ross_rotor(rotor: Rotor, *, support_stiffness: float | None = None, tag: 
                               tag=f"{d.label}_{i}") for i, d in enumerate(rotor.disks)]
     bearings = []
     for i, b in enumerate(rotor.bearings):
+        if not isinstance(b, Bearing):
+            raise ValueError(f"{b.label}: ROSS takes linear bearings as coefficient tables (conegen.rotor.model."
+                             f"Bearing); a {type(b).__name__} has no ROSS form")
         K, C = b.stiffness, b.damping
         if b.speeds is None:
             coefficients = dict(kxx=K[0, 0], kxy=K[0, 1], kyx=K[1, 0], kyy=K[1, 1],

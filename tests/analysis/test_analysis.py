@@ -25,6 +25,7 @@ from reference.timoshenko_pinned import (
 
 from conegen import analysis as an
 from conegen.analysis import roots, shapes
+from conegen.analysis.tolerances import STABILITY_TOL
 from conegen.analysis import sweep as sweep_module
 from conegen.rotor import pencil as pencil_module
 from conegen.rotor.model import (
@@ -218,6 +219,29 @@ def test_viscous_internal_damping_onset_is_first_forward_critical():
     assert result.log_dec[0] > 0 and result.log_dec[-1] < 0
     flipped = replace(damped, KCv=-damped.KCv)
     assert not _onset_is_forward_critical(flipped, critical)
+
+
+def test_stability_sweep_equals_full_solves_at_every_speed():
+    """``stability`` takes its modes from one continuation sweep: at every sample its lowest log
+    decrement is that of ``modes`` (full solves) to 1e-9 (both refined to the pencil's backward
+    error, ~1e-12), on a rotor that turns unstable (viscous internal damping) with anisotropic
+    damped bearings; the onset equals a root search on full solves to 1e-6 relative."""
+    from scipy.optimize import brentq
+
+    system = assemble(replace(_tapered_bearing_rotor(), segments=tuple(
+        replace(s, material=replace(STEEL, eta_v=5e-4)) for s in _tapered_bearing_rotor().segments)))
+    speeds = np.linspace(0.0, 3000.0, 16)
+    result = an.stability(system, speeds, k=6)
+
+    def lowest(speed: float) -> float:
+        return min(m.log_dec for m in an.modes(system, speed, 6).modes)
+
+    np.testing.assert_allclose(result.log_dec, [lowest(s) for s in speeds], rtol=0, atol=1e-9)
+    assert result.onset_speed is not None
+    i = int(np.searchsorted(speeds, result.onset_speed))
+    exact = brentq(lambda s: lowest(s) + STABILITY_TOL, speeds[i - 1], speeds[i],
+                   xtol=1e-9 * speeds[i])
+    assert result.onset_speed == pytest.approx(exact, rel=1e-6)
 
 
 def test_hysteretic_damping_whirl_iteration():

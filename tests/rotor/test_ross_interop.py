@@ -127,18 +127,26 @@ def tapered():
     return rotor, to_ross_rotor(rotor)
 
 
-# --------------------------------------------------------------------------- (a)
-
-@pytest.mark.parametrize("speed", [0.0, 700.0])
-def test_tapered_rotor_modes_equal_ross_run_modal(tapered, speed):
-    rotor, rotor_ross = tapered
+def assert_modes_agree(rotor, rotor_ross, speed: float, *, eigenvalues: bool) -> np.ndarray:
+    """conegen's and ROSS's lowest N_MODES modes at ``speed``: frequencies and log decrements (and
+    the eigenvalues themselves with ``eigenvalues``) to 1e-6 relative; returns conegen's log
+    decrements."""
     lam_c = conegen_eigenvalues(rotor, speed, N_MODES)
     lam_r = ross_eigenvalues(rotor_ross, speed, N_MODES)
     f_c, d_c = frequency_and_log_dec(lam_c)
     f_r, d_r = frequency_and_log_dec(lam_r)
-    assert relative(lam_r, lam_c) < 1e-6
+    if eigenvalues:
+        assert relative(lam_r, lam_c) < 1e-6
     assert relative(f_r, f_c) < 1e-6
     assert relative(d_r, d_c) < 1e-6
+    return d_c
+
+
+# --------------------------------------------------------------------------- (a)
+
+@pytest.mark.parametrize("speed", [0.0, 700.0])
+def test_tapered_rotor_modes_equal_ross_run_modal(tapered, speed):
+    d_c = assert_modes_agree(*tapered, speed, eigenvalues=True)
     assert np.all(d_c > 0)  # damped bearings: every mode decays
 
 
@@ -171,13 +179,7 @@ def cylinder():
 
 @pytest.mark.parametrize("speed", [0.0, 400.0, 1500.0])
 def test_cylinder_plain_ross_modes_equal_conegen(cylinder, speed):
-    rotor, plain_ross = cylinder
-    lam_c = conegen_eigenvalues(rotor, speed, N_MODES)
-    lam_r = ross_eigenvalues(plain_ross, speed, N_MODES)
-    f_c, d_c = frequency_and_log_dec(lam_c)
-    f_r, d_r = frequency_and_log_dec(lam_r)
-    assert relative(f_r, f_c) < 1e-6
-    assert relative(d_r, d_c) < 1e-6
+    assert_modes_agree(*cylinder, speed, eigenvalues=False)
 
 
 def test_cylinder_plain_ross_unbalance_response_equals_conegen(cylinder):

@@ -79,17 +79,7 @@ import numpy as np
 
 from ..units import RPM
 from . import values
-from .model import (
-    Bearing,
-    Disk,
-    DistributedUnbalance,
-    PointMass,
-    Rotor,
-    Segment,
-    ShaftMaterial,
-    Support,
-    Unbalance,
-)
+from .model import Bearing, Disk, DistributedUnbalance, PointMass, Rotor, Segment, ShaftMaterial, Support, Unbalance
 
 __all__ = ["load_rotor", "rotor_from_dict", "TOP_LEVEL_KEYS"]
 
