@@ -61,9 +61,12 @@ def modes(system: RotorSystem, speed: float, k: int = 12, *, solver: Solver = "a
 def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -> ModalResult:
     chosen = solver if solver != "auto" else ("dense" if system.free.size <= DENSE_LIMIT else "sparse")
     N = quarter_turn_free(system)
-    base = without_hysteretic(system) if system.hysteretic else system
-    M, C, K = frame_matrices(base, speed, frame)
-    lam, X = lowest_roots(M, C, K, k, chosen, N)
+    if frame == "fixed":  # the pencil family's pencil, without hysteretic damping (its factor 0)
+        pencil = system.pencils.at(speed)
+        lam, X = lowest_roots(pencil.M, pencil.C, pencil.K, k, chosen, N, pencil=pencil)
+    else:
+        base = without_hysteretic(system) if system.hysteretic else system
+        lam, X = lowest_roots(*frame_matrices(base, speed, frame), k, chosen, N)
     result = make_modes(system, lam, X)
     if system.hysteretic:
         result = [hysteretic_mode(system, speed, mode, chosen, frame, N) for mode in result]
