@@ -14,10 +14,19 @@ STAMP  := $(VENV)/.installed-stamp
 COMPILE = $(PY) -m compileall -q src generated
 REPORT := build/report
 CACHE  := build/cache
-# The report's inputs by content (the package, generated/, pyproject.toml): this file is rewritten only
-# when one of their hashes changes, so a second `make` with nothing changed skips the report
-# (`make generate` swaps in generated/ with the same bytes and new times: times prove nothing).
-REPORT_INPUTS := build/report-inputs.sha256
+# What `make` does, each step redone only when its inputs changed by content: a file
+# build/STEP-inputs.sha256 holds the hashes of the step's inputs (HASHED) and is rewritten only when
+# one of them changes (`make generate` swaps in generated/ with the same bytes and new times: times
+# prove nothing), so a second `make` with nothing changed redoes nothing.
+GENERATE_INPUTS := build/generate-inputs.sha256
+VERIFY_INPUTS   := build/verify-inputs.sha256
+REPORT_INPUTS   := build/report-inputs.sha256
+GENERATED := build/generated.stamp
+VERIFIED  := build/verified.stamp
+$(GENERATE_INPUTS) $(GENERATED): HASHED = derive generated pyproject.toml
+$(VERIFY_INPUTS): HASHED = derive generated src/conegen tests/element tests/conftest.py tests/reference pyproject.toml
+$(REPORT_INPUTS): HASHED = src/conegen generated pyproject.toml
+HASH = find $(HASHED) -type f ! -name '*.pyc' | LC_ALL=C sort | xargs sha256sum
 # The verification `make` runs: the tests marked `verification` (every kernel, NumPy and C, against
 # exact rational evaluation of the symbolic matrices and against independent quadrature, and the
 # cylinder / Euler-Bernoulli limits), without those marked `ross` (ROSS is a test dependency: they
@@ -29,7 +38,7 @@ DERIVE_REQUIREMENTS = $(shell $(PYTHON) -c "import tomllib; print(' '.join(repr(
 
 .PHONY: all generate check-generated audit verify report test bench clean
 
-all: generate verify report
+all: $(GENERATED) $(VERIFIED) report
 
 $(PY):
 	$(PYTHON) -m venv --without-pip $(VENV)
@@ -54,6 +63,12 @@ $(STAMP): pyproject.toml $(DERIVE)
 generate: $(DERIVE)
 	$(PY) -m derive generate
 
+# `make`'s generation: the hashes are taken again after it (generated/ is one of its inputs).
+$(GENERATED): $(GENERATE_INPUTS) $(DERIVE)
+	$(PY) -m derive generate
+	@$(HASH) > $(GENERATE_INPUTS)
+	@touch $@
+
 check-generated: $(DERIVE)
 	$(PY) -m derive check
 
@@ -66,9 +81,14 @@ verify: $(MAIN)
 	$(PY) -m derive check
 	$(PY) -m pytest -q -p no:cacheprovider -m "verification and not ross" $(VERIFY_TESTS)
 
-$(REPORT_INPUTS): FORCE
+# `make`'s verification: after the generation, redone when the kernels, the derivation or the tests change.
+$(VERIFIED): $(GENERATED) $(VERIFY_INPUTS) $(MAIN)
+	$(MAKE) --no-print-directory verify
+	@touch $@
+
+build/%-inputs.sha256: FORCE
 	@mkdir -p $(@D)
-	@find src/conegen generated pyproject.toml -type f ! -name '*.pyc' | LC_ALL=C sort | xargs sha256sum > $@.new
+	@$(HASH) > $@.new
 	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
 
 # The audit and the paper's three examples, one run of each: build/report/ (report.md, report.html,
@@ -77,7 +97,7 @@ $(REPORT_INPUTS): FORCE
 # their inputs; `make report RECOMPUTE=1` redoes them.
 report: $(REPORT)/report.html
 
-$(REPORT)/report.html: $(REPORT_INPUTS) $(MAIN) $(if $(RECOMPUTE),FORCE)
+$(REPORT)/report.html: $(GENERATED) $(REPORT_INPUTS) $(MAIN) $(if $(RECOMPUTE),FORCE)
 	$(VENV)/bin/conegen report --out $(REPORT) --cache $(CACHE) $(if $(RECOMPUTE),--recompute) || { rm -f $@; exit 1; }
 
 FORCE:
