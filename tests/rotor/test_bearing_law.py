@@ -21,21 +21,22 @@ STEEL = ShaftMaterial.from_nu("steel", 2.1e11, 0.3, 7800.0)
 
 @dataclass(frozen=True)
 class SpeedStiffenedBearing:
-    """Isotropic stiffness k0 + k2 Omega^2 (N/m, N s^2/m) and damping c (N s/m) at a node."""
+    """Isotropic stiffness k0 + k2 Omega^2 (``stiffness`` = (k0, k2): N/m, N s^2/m) and damping
+    (N s/m) at a node."""
 
     node: int
-    k0: float
-    k2: float
-    c: float
+    stiffness: tuple[float, float]
+    damping: float
     label: str = "speed-stiffened bearing"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "node", values.node(self.label, self.node))
-        for key in ("k0", "k2", "c"):
-            object.__setattr__(self, key, values.number(self.label, key, getattr(self, key), nonnegative=True))
+        object.__setattr__(self, "stiffness", values.pair(self.label, "stiffness", self.stiffness, nonnegative=True))
+        object.__setattr__(self, "damping", values.number(self.label, "damping", self.damping, nonnegative=True))
 
     def coefficients(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
-        return np.eye(2) * (self.k0 + self.k2 * speed**2), np.eye(2) * self.c
+        k0, k2 = self.stiffness
+        return np.eye(2) * (k0 + k2 * speed**2), np.eye(2) * self.damping
 
 
 def rotor(left, right) -> Rotor:
@@ -43,16 +44,16 @@ def rotor(left, right) -> Rotor:
 
 
 def test_the_law_is_a_bearing_law_and_checks_its_numbers():
-    assert isinstance(SpeedStiffenedBearing(0, 1e7, 10.0, 1e3), BearingLaw)
-    with pytest.raises(ValueError, match="^speed-stiffened bearing: k2 must be >= 0, got -1.0$"):
-        SpeedStiffenedBearing(0, 1e7, -1.0, 1e3)
+    assert isinstance(SpeedStiffenedBearing(0, (1e7, 10.0), 1e3), BearingLaw)
+    with pytest.raises(ValueError, match="^speed-stiffened bearing: stiffness must be >= 0, got -1.0$"):
+        SpeedStiffenedBearing(0, (1e7, -1.0), 1e3)
     with pytest.raises(ValueError, match="node 13 is out of range"):
-        rotor(SpeedStiffenedBearing(0, 1e7, 10.0, 1e3), SpeedStiffenedBearing(13, 1e7, 10.0, 1e3))
+        rotor(SpeedStiffenedBearing(0, (1e7, 10.0), 1e3), SpeedStiffenedBearing(13, (1e7, 10.0), 1e3))
 
 
 @pytest.mark.parametrize("speed", [0.0, 300.0, 900.0])
 def test_modes_equal_those_of_constant_bearings_with_the_same_coefficients(speed):
-    law = [SpeedStiffenedBearing(n, 2e7, 40.0, 2e3) for n in (0, 12)]
+    law = [SpeedStiffenedBearing(n, (2e7, 40.0), 2e3) for n in (0, 12)]
     k = 2e7 + 40.0 * speed**2
     constant = [Bearing(n, np.eye(2) * k, np.eye(2) * 2e3) for n in (0, 12)]
     got = analysis.modes(assemble(rotor(*law)), speed, k=6)
@@ -67,7 +68,7 @@ def test_campbell_sees_the_law_at_every_speed():
     track rises by over 30 % from rest to the top speed, against under 1 % on constant bearings
     (the bare shaft's gyroscopic effect)."""
     speeds = np.linspace(0.0, 1500.0, 7)
-    law = [SpeedStiffenedBearing(n, 5e6, 20.0, 1e3) for n in (0, 12)]
+    law = [SpeedStiffenedBearing(n, (5e6, 20.0), 1e3) for n in (0, 12)]
     table = [Bearing(n, [np.eye(2) * (5e6 + 20.0 * s**2) for s in speeds], [np.eye(2) * 1e3] * speeds.size,
                      speeds=speeds) for n in (0, 12)]
     got = analysis.campbell(assemble(rotor(*law)), speeds, k=4, orders=())
