@@ -28,7 +28,7 @@ def _response_solve(system: RotorSystem, speed: float, N):
     n = system.free.size
     backward = (sps.identity(n, format="csr") + 1j * N) / 2   # P-: N P- x = -i P- x
     hysteretic = system.free_parts.hysteretic_damping
-    Z = pencil.K.astype(complex) + s * pencil.C + (s * s) * pencil.M + 1j * (hysteretic @ backward)
+    Z = pencil.matrix(s) + 1j * (hysteretic @ backward)
     return spla.splu(Z.tocsc()).solve
 
 

@@ -12,14 +12,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import numpy as np
 
+from ..rotor.system import RotorSystem
 from ..units import rad_s_to_rpm
-
-if TYPE_CHECKING:
-    from ..system import RotorSystem
 
 
 def _number(x: float) -> float | None:

@@ -116,6 +116,10 @@ class Pencil:
         ufuncs are several times slower)."""
         return self.bands.astype(complex)
 
+    def matrix(self, s: complex) -> sps.csr_matrix:
+        """P(s) = K + s C + s^2 M as a sparse matrix."""
+        return self.K + s * self.C + (s * s) * self.M
+
     def factor(self, s: complex) -> Callable[[np.ndarray], np.ndarray]:
         """x = P(s)^-1 b (b of shape (n,) or (n, r)); real arithmetic for a real s.
         ``np.linalg.LinAlgError`` when P(s) is exactly singular; a banded solver also carries
@@ -123,7 +127,7 @@ class Pencil:
         real = complex(s).imag == 0
         s = complex(s).real if real else complex(s)
         if not self.banded:
-            P = (self.K + s * self.C + (s * s) * self.M).astype(float if real else complex).tocsc()
+            P = self.matrix(s).astype(float if real else complex).tocsc()
             try:
                 lu = spla.splu(P)
             except RuntimeError as error:

@@ -34,11 +34,6 @@ from .model import NODE_DOFS, Rotor
 from .pencil import PencilFamily, PencilParts
 from .stamp import BearingStamp
 
-#: The element's DOFs (paper order) that are node i's, node j's, and the shear sets.
-_PRIMARY_I, _PRIMARY_J = (0, 1, 2, 3), (4, 5, 6, 7)
-_SHEAR_I, _SHEAR_J = (8, 9), (10, 11)
-
-
 @dataclass(frozen=True)
 class DofTable:
     """Global DOFs: node, kind ("v", "w", "B", "Gamma", "beta", "gamma") and, for shear
@@ -141,13 +136,6 @@ class RotorSystem:
         values = np.concatenate([-np.ones(first.size), np.ones(first.size)])
         return sps.csr_matrix((values, (rows, cols)), shape=(n, n))
 
-    @cached_property
-    def positions(self) -> np.ndarray:
-        """The free-DOF position of every DOF (-1: fixed by a support)."""
-        position = np.full(self.n_dofs, -1, dtype=np.intp)
-        position[self.free] = np.arange(self.free.size)
-        return position
-
     def _bearing_dofs(self) -> np.ndarray:
         return np.array([[self.dofs.index(b.node, kind) for kind in ("v", "w")] for b in self.rotor.bearings],
                         dtype=np.intp).reshape(-1, 2)
@@ -171,7 +159,9 @@ class RotorSystem:
     def free_parts(self) -> PencilParts:
         """The speed-independent matrices on the free DOFs, reduced once, and the bearings' stamp
         there (what every ``fixed_frame`` of a sweep combines)."""
-        stamp = BearingStamp(self.rotor.bearings, self.positions[self._bearing_dofs()], self.free.size)
+        position = np.full(self.n_dofs, -1, dtype=np.intp)  # free-DOF position of each DOF, -1: fixed
+        position[self.free] = np.arange(self.free.size)
+        stamp = BearingStamp(self.rotor.bearings, position[self._bearing_dofs()], self.free.size)
         return PencilParts(self.reduce(self.M), self.reduce(self.G), self.reduce(self.KE + self.KA),
                            self.reduce(self.Dv), self.reduce(self.KCv), self.reduce(self.Dh), self.reduce(self.KCh),
                            stamp)
