@@ -13,8 +13,8 @@ from .modal import modes
 from .results import Campbell, CriticalSpeed, ModalResult, Mode, Response, Stability, Static
 from .roots import mac
 from .stability import stability
-from .tolerances import ARPACK_TOL, DENSE_LIMIT, MAX_DAMPING_RATIO
+from .tolerances import ARPACK_TOL, DENSE_LIMIT, OVERDAMPED_RATIO
 
-__all__ = ["ARPACK_TOL", "DENSE_LIMIT", "MAX_DAMPING_RATIO", "Campbell", "CriticalSpeed", "ModalResult",
+__all__ = ["ARPACK_TOL", "DENSE_LIMIT", "OVERDAMPED_RATIO", "Campbell", "CriticalSpeed", "ModalResult",
            "Mode", "Response", "Stability", "Static", "campbell", "mac", "modes", "stability",
            "static_deflection", "unbalance_response"]

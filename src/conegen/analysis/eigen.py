@@ -5,33 +5,38 @@ Modes: q = x e^{lambda t}; the first-order (state-space) form with z = [x; lambd
 
     A z = lambda B z,   A = [[0, I], [-K, -C]],   B = [[I, 0], [0, M]],
 
-solved densely (``scipy.linalg.eig`` of B^-1 A, M by Cholesky) or by sparse shift-invert:
-mu = 1 / (lambda - sigma) are the largest eigenvalues of (A - sigma B)^-1 B
-(``scipy.sparse.linalg.eigs`` on a ``LinearOperator``, a fixed start vector), sigma = 0
-(the roots closest to the origin, i.e. the lowest frequencies of a lightly damped rotor;
-shifted off the origin if A is singular there, a free rotor). A solve with A - s B
-reduces to one with the quadratic pencil P(s) = K + s C + s^2 M on the n DOFs
-(``Pencil``), factorised once per shift as a band by LAPACK (the node order along the
-shaft keeps it banded). ``solver="auto"``: dense up to DENSE_LIMIT = 400 free DOFs.
-Either way each reported root is then refined by one shift-invert step at itself
-(``refine``), which makes the two solvers agree to ~1e-10. Sweeps over speed
-(``campbell``) compute each speed's modes by continuation from the previous speed's
-(``Sweep``: Rayleigh-Ritz on their span, the same refinement, checks that fall back to
-the full solve), which gives the same modes several times faster.
+solved by shift-invert about a shift sigma, densely or sparsely: mu = 1 / (lambda - sigma) are
+the eigenvalues of (A - sigma B)^-1 B. A solve with A - s B reduces to one with the quadratic
+pencil P(s) = K + s C + s^2 M on the n DOFs (``Pencil``), factorised once per shift (a band by
+LAPACK: the node order along the shaft keeps it banded). Dense (``dense_eig``, up to DENSE_LIMIT
+= 400 free DOFs for ``solver="auto"``): every mu of the 2n x 2n matrix (A - sigma B)^-1 B
+(``scipy.linalg.eig``), so that the roots nearest the shift are the accurate ones whatever the
+largest (a bearing of 1e25 N/m or more, massless DOFs: roots at infinity, mu = 0). Sparse
+(``sparse_eig``): the largest mu by ARPACK (``scipy.sparse.linalg.eigs`` on a
+``LinearOperator``, a fixed start vector). sigma = 0 (the roots of smallest |lambda|) unless K is
+singular (rigid-body motions left free: ``conegen.analysis.rigid``), then a real shift below the
+lowest flexible root. The sparse result is proved complete (``certify``): the number of roots of
+det P inside a circle, by the argument principle, equals the number found there. Either way each
+reported root is refined by one shift-invert step at itself (``refine``), which makes the two
+solvers agree to ~1e-10, and its round-off sensitivity is bounded (``rounding_bounds``): a
+mode the matrices determine to less than ROUNDING_LIMIT in double precision is refused
+(``IllConditioned``). Sweeps over speed (``campbell``) compute each speed's modes by continuation
+from the previous speed's (``Sweep``).
 
 Threads: ``modes`` and ``campbell`` hold BLAS to one thread while they run (threadpoolctl;
 restored afterwards), except for an explicit dense solve above DENSE_LIMIT: OpenBLAS threads
 on matrices of a few hundred rows (the dense pencil of a small model; ARPACK's Ritz
 problems, dneupd, for every size) are slower, on a loaded machine 10-40x slower.
 
-A mode is underdamped when Im lambda > 0 (its conjugate root is dropped) and its
-damping ratio is below MAX_DAMPING_RATIO = 0.999 (overdamped roots made slightly
-complex by internal damping or the rotating frame are not modes); the k modes
-reported are those of smallest |lambda| (undamped natural frequency, so that a
-heavily damped high mode with a low damped frequency does not displace the
-lowest modes), listed in ascending damped frequency;
-frequency |Im lambda| / 2 pi (damped natural frequency, Hz), logarithmic
-decrement -2 pi Re lambda / |Im lambda|, damping ratio -Re lambda / |lambda|.
+What a mode is (``is_mode``): a root with Im lambda > 0 (its conjugate is dropped), finite, not a
+rigid-body zero root, and a damping ratio -Re lambda / |lambda| below OVERDAMPED_RATIO = 1/sqrt(2)
+(beyond it a single-DOF receptance has no resonance peak; such roots, and real roots, are
+overdamped: reported apart, never as modes). The k modes reported are the k of lowest damped
+frequency Im lambda, listed in that order (one key for selection and order, so that the k
+lowest are always the start of the k + 4 lowest); as every mode has |lambda| <= sqrt(2) Im
+lambda, the k lowest are among the roots with |lambda| <= sqrt(2) Im lambda_k, which the
+solvers make sure they hold. Frequency |Im lambda| / 2 pi (damped natural frequency, Hz),
+logarithmic decrement -2 pi Re lambda / |Im lambda|, damping ratio -Re lambda / |lambda|.
 """
 
 from __future__ import annotations
@@ -44,11 +49,13 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
 from threadpoolctl import ThreadpoolController
 
-from ..rotor.pencil import Pencil, pivot_ratio
+from ..rotor.pencil import Pencil
 from .shapes import split_pairs
-from .tolerances import ARPACK_TOL, DENSE_LIMIT, MAX_DAMPING_RATIO
+from .certify import certify
+from .tolerances import ARPACK_TOL, DENSE_FALLBACK, DENSE_LIMIT, OVERDAMPED_RATIO, ROUNDING_LIMIT
 
 _CONTROLLER: list = []
 
@@ -69,42 +76,74 @@ def blas_threads(free_dofs: int, solver: str):
     return one_blas_thread()
 
 
-def dense_eig(M, C, K) -> tuple[np.ndarray, np.ndarray]:
-    """All roots and free-DOF eigenvectors of the first-order form, dense."""
+class IllConditioned(ValueError):
+    """A mode or solution that the model's matrices determine, in double precision, to less than
+    ROUNDING_LIMIT (``rounding_bounds``)."""
+
+
+def _dense(a) -> np.ndarray:
+    return a.toarray() if sps.issparse(a) else np.asarray(a)
+
+
+def shift_invert_matrix(M, C, K, sigma: float = 0.0) -> np.ndarray:
+    """(A - sigma B)^-1 B of the module docstring, dense 2n x 2n, real sigma: with
+    Y = P(sigma)^-1 [C + sigma M, M], [[-Y1, -Y2], [I - sigma Y1, -sigma Y2]].
+    ``np.linalg.LinAlgError`` when P(sigma) is exactly singular or not finite."""
+    Md, Cd, Kd = (_dense(a).astype(float) for a in (M, C, K))
+    n = Md.shape[0]
+    with np.errstate(all="ignore"):
+        lu, pivots, info = lapack.dgetrf(Kd + sigma * Cd + (sigma * sigma) * Md)
+        if info != 0 or not np.all(np.isfinite(lu)):
+            raise np.linalg.LinAlgError(f"the pencil is singular at s = {sigma!r}")
+        Y, info = lapack.dgetrs(lu, pivots, np.hstack([Cd + sigma * Md, Md]))
+    T = np.empty((2 * n, 2 * n))
+    T[:n, :n], T[:n, n:] = -Y[:, :n], -Y[:, n:]
+    T[n:, :n], T[n:, n:] = -sigma * Y[:, :n], -sigma * Y[:, n:]
+    T[n:, :n] += np.eye(n)
+    return T
+
+
+def _roots(mu: np.ndarray, sigma: float) -> np.ndarray:
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(mu != 0, sigma + 1.0 / np.where(mu != 0, mu, 1.0), np.inf + 0j)
+
+
+def dense_eig(M, C, K, sigma: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """All roots (inf for mu = 0) and free-DOF eigenvectors, dense shift-invert about ``sigma``
+    (one BLAS thread up to DENSE_LIMIT DOFs)."""
     if M.shape[0] <= DENSE_LIMIT:
         with one_blas_thread():
-            return dense_eig_unlimited(M, C, K)
-    return dense_eig_unlimited(M, C, K)
+            return dense_eig_unlimited(M, C, K, sigma)
+    return dense_eig_unlimited(M, C, K, sigma)
 
 
-def state_form(M, C, K) -> tuple[np.ndarray, np.ndarray | None]:
-    """The dense first-order pencil (A, B) of the module docstring: B^-1 A with B = None when M
-    is positive definite (Cholesky), else (A, B) as they are (a generalised problem)."""
-    Md, Cd, Kd = (a.toarray() if sps.issparse(a) else np.asarray(a) for a in (M, C, K))
-    n = Md.shape[0]
-    try:
-        factor = sla.cho_factor(Md)
-    except np.linalg.LinAlgError:  # M not positive definite: the generalised form
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Kd, -Cd]])
-        B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), Md]])
-        return A, B
-    A = np.zeros((2 * n, 2 * n))
-    A[:n, n:] = np.eye(n)
-    A[n:, :n] = -sla.cho_solve(factor, Kd)
-    A[n:, n:] = -sla.cho_solve(factor, Cd)
-    return A, None
-
-
-def dense_eig_unlimited(M, C, K) -> tuple[np.ndarray, np.ndarray]:
-    A, B = state_form(M, C, K)
-    lam, Z = sla.eig(A, B)
-    return lam, Z[:A.shape[0] // 2]
+def dense_eig_unlimited(M, C, K, sigma: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    T, sigma = _shift_invert(M, C, K, sigma)
+    mu, Z = sla.eig(T, overwrite_a=True, check_finite=False)
+    return _roots(mu, sigma), Z[:M.shape[0]]
 
 
 def dense_eigvals(M, C, K) -> np.ndarray:
-    """All roots of the (small, dense) first-order pencil, without vectors (``dense_eig``)."""
-    A, B = state_form(M, C, K)
-    return sla.eigvals(A, B, overwrite_a=True, check_finite=False)
+    """All roots of the (small, dense) pencil, without vectors (``dense_eig``)."""
+    T, sigma = _shift_invert(M, C, K, 0.0)
+    return _roots(sla.eigvals(T, overwrite_a=True, check_finite=False), sigma)
+
+
+def _shift_invert(M, C, K, sigma: float) -> tuple[np.ndarray, float]:
+    """``shift_invert_matrix`` at ``sigma``, or at ``rigid_shift`` when P(sigma) is exactly singular."""
+    try:
+        return shift_invert_matrix(M, C, K, sigma), sigma
+    except np.linalg.LinAlgError:
+        sigma = rigid_shift(M, K)
+        return shift_invert_matrix(M, C, K, sigma), sigma
+
+
+def rigid_shift(M, K) -> float:
+    """A real shift for a pencil singular at 0 (rigid-body motions left free): -1e-3 of the
+    stiffness-to-mass scale sqrt(max |K_ii| / max |M_ii|), which the shift-invert resolves (the
+    roots near 0 and the lowest flexible ones to ~eps x their ratio to it, before ``refine``)."""
+    diag_m, diag_k = np.abs(M.diagonal()).max(initial=0.0), np.abs(K.diagonal()).max(initial=0.0)
+    return -1e-3 * math.sqrt(diag_k / diag_m) if diag_m > 0 and diag_k > 0 else -1.0
 
 
 def null_vectors(M, C, K, lam: np.ndarray) -> np.ndarray:
@@ -169,17 +208,15 @@ def refine_steps(pencil: Pencil, lam: np.ndarray, X: np.ndarray,
 
 def sparse_eig(M, C, K, count: int, sigma: complex = 0.0, pencil: Pencil | None = None
                 ) -> tuple[np.ndarray, np.ndarray]:
-    """``count`` roots nearest sigma and their free-DOF eigenvectors, sparse shift-invert."""
+    """``count`` roots nearest sigma and their free-DOF eigenvectors, sparse shift-invert
+    (``rigid_shift`` when P(sigma) is exactly singular)."""
     n = M.shape[0]
     pencil = pencil if pencil is not None else Pencil.of(M, C, K)
     sigma = complex(sigma)
     try:
         solve = pencil.factor(sigma)
     except np.linalg.LinAlgError:
-        solve = None
-    if solve is None or (sigma == 0 and pivot_ratio(solve) < 1e-13):
-        # singular at the shift (a rigid-body root at 0, a free rotor): shift off it
-        sigma += 1e-3j * math.sqrt(abs(K.diagonal()).max() / abs(M.diagonal()).max())
+        sigma = complex(rigid_shift(M, K))
         solve = pencil.factor(sigma)
     s = sigma.real if sigma.imag == 0 else sigma
     dtype = float if sigma.imag == 0 else complex
@@ -195,42 +232,125 @@ def sparse_eig(M, C, K, count: int, sigma: complex = 0.0, pencil: Pencil | None 
     ncv = min(2 * n, max(2 * count + 1, 40))
     start = np.cos(np.arange(2 * n) + 0.5).astype(dtype)  # a fixed start vector: reproducible
     mu, Z = spla.eigs(op, k=count, which="LM", ncv=ncv, tol=ARPACK_TOL, maxiter=100 * 2 * n, v0=start)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return sigma + 1.0 / mu, Z[:n]
+    return _roots(mu, sigma), Z[:n]
 
 
-def is_underdamped(lam: np.ndarray, M, K) -> np.ndarray:
-    """Im lambda > 0 (not real, not a rigid-body zero) and damping ratio below MAX_DAMPING_RATIO."""
-    diag_m, diag_k = np.abs(M.diagonal()).max(), np.abs(K.diagonal()).max()
-    scale = math.sqrt(diag_k / diag_m) if diag_m > 0 else 1.0
+def is_mode(lam: np.ndarray) -> np.ndarray:
+    """Which roots are modes (module docstring): finite, Im lambda > 0, not zero, damping ratio
+    below OVERDAMPED_RATIO."""
     with np.errstate(all="ignore"):
-        return (np.isfinite(lam) & (lam.imag > 1e-9 * np.abs(lam)) & (np.abs(lam) > 1e-9 * scale)
-                & (-lam.real < MAX_DAMPING_RATIO * np.abs(lam)))
+        magnitude = np.abs(lam)
+        return (np.isfinite(lam) & (lam.imag > 1e-12 * magnitude) & (magnitude > 0)
+                & (-lam.real < OVERDAMPED_RATIO * magnitude))
 
 
-def underdamped(lam: np.ndarray, X: np.ndarray, M, K) -> tuple[np.ndarray, np.ndarray]:
-    """The underdamped roots (``is_underdamped``) and their vectors, ascending |Im lambda|."""
-    keep = is_underdamped(lam, M, K)
-    lam, X = lam[keep], X[:, keep]
-    order = np.argsort(lam.imag, kind="stable")
-    return lam[order], X[:, order]
+def is_underdamped(lam: np.ndarray, M=None, K=None) -> np.ndarray:
+    """``is_mode`` (the name the sweeps use; M and K are not needed)."""
+    return is_mode(lam)
+
+
+def is_overdamped(lam: np.ndarray) -> np.ndarray:
+    """Finite roots with Im lambda >= 0 that are not modes and not zero: real roots and those
+    damped beyond OVERDAMPED_RATIO (one of each conjugate pair)."""
+    with np.errstate(all="ignore"):
+        return np.isfinite(lam) & (lam.imag >= 0) & (np.abs(lam) > 0) & ~is_mode(lam)
+
+
+def mode_order(lam: np.ndarray, count: int) -> np.ndarray:
+    """The indices of the ``count`` modes of lowest damped frequency among ``lam``, in that order
+    (the one rule of selection and order; ties by |lambda|, then position)."""
+    candidates = np.flatnonzero(is_mode(lam))
+    order = np.lexsort((candidates, np.abs(lam[candidates]), lam[candidates].imag))
+    return candidates[order][:count]
+
+
+def underdamped(lam: np.ndarray, X: np.ndarray, M=None, K=None) -> tuple[np.ndarray, np.ndarray]:
+    """The modes (``is_mode``) and their vectors, ascending damped frequency."""
+    chosen = mode_order(lam, lam.size)
+    return lam[chosen], X[:, chosen]
+
+
+def rounding_bounds(pencil: Pencil, lam: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """A first-order bound of the relative change of each root when every entry of M, C and K
+    is perturbed by eps relative (its round-off): eps |x|^H (|K| + |l| |C| + |l|^2 |M|) |x| /
+    |l x^H (2 l M + C) x| (right vectors for left ones: an estimate for non-normal pencils; for
+    K, M symmetric and C = 0 it is exact to first order)."""
+    if lam.size == 0:
+        return np.zeros(0)
+    A = np.abs(X)
+    absolute = [abs(a) for a in (pencil.M, pencil.C, pencil.K)]
+    size = np.abs(lam)
+    numerator = (np.sum(A * (absolute[2] @ A), axis=0) + size * np.sum(A * (absolute[1] @ A), axis=0)
+                 + size**2 * np.sum(A * (absolute[0] @ A), axis=0))
+    derivative = np.sum(X.conj() * (2 * lam * (pencil.M @ X) + pencil.C @ X), axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.finfo(float).eps * numerator / np.abs(lam * derivative)
+
+
+def check_rounding(pencil: Pencil, lam: np.ndarray, X: np.ndarray) -> None:
+    """``IllConditioned`` when round-off could move a root by more than ROUNDING_LIMIT."""
+    bounds = rounding_bounds(pencil, lam, X)
+    bad = np.flatnonzero(~(bounds <= ROUNDING_LIMIT))
+    if bad.size:
+        j = int(bad[0])
+        raise IllConditioned(
+            f"mode {j + 1} ({abs(lam[j].imag) / (2 * math.pi):.6g} Hz) is determined by the model's matrices "
+            f"only to {bounds[j]:.1e} relative in double precision (limit {ROUNDING_LIMIT:g}; stiffness "
+            f"entries up to {np.abs(pencil.K.data).max():.3g}): nodal shear coordinates on many short "
+            "elements do this; use shear = \"condensed\" or fewer elements")
+
+
+def all_roots(pencil: Pencil, count: int, solver: str, sigma: complex = 0.0, zero_roots: int = 0
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Roots and free-DOF vectors holding every root with |lambda| <= sqrt(2) Im lambda of the
+    ``count``-th mode (all roots, dense; sparse: proved, ``_complete_sparse``), without the
+    ``zero_roots`` rigid-body zero roots (the roots nearest 0)."""
+    if solver == "dense":
+        lam, X = dense_eig(pencil.M, pencil.C, pencil.K, float(np.real(sigma)))
+        return _without_zero_roots(lam, X, zero_roots)
+    return _complete_sparse(pencil, count, sigma, zero_roots)
 
 
 def lowest_roots(M, C, K, count: int, solver: str, N, sigma: complex = 0.0,
-           pencil: Pencil | None = None):
-    """The ``count`` underdamped roots of smallest |lambda| (the natural frequency; what the
-    shift-invert at sigma = 0 finds first) and their free-DOF vectors, ascending Im lambda
-    (``pencil``: the pencil of M, C, K when the caller has it)."""
+                 pencil: Pencil | None = None, zero_roots: int = 0,
+                 found: tuple[np.ndarray, np.ndarray] | None = None):
+    """The ``count`` modes of lowest damped frequency (``mode_order``) among ``all_roots`` (or
+    ``found``, its result) and their free-DOF vectors, refined, in that order, checked for
+    round-off (``check_rounding``). ``pencil``: the pencil of M, C, K when the caller has it."""
     pencil = pencil if pencil is not None else Pencil.of(M, C, K)
-    if solver == "dense":
-        lam, X = dense_eig(M, C, K)
-    else:
-        lam, X = sparse_eig(M, C, K, 2 * count + 10, sigma, pencil)
-    lam, X = underdamped(lam, X, M, K)
-    nearest = np.sort(np.argsort(np.abs(lam), kind="stable")[:count])  # lowest |lambda|, by Im
-    lam, X = lam[nearest], X[:, nearest]
-    lam, X = refine(M, C, K, lam, X, pencil)
+    lam, X = found if found is not None else all_roots(pencil, count, solver, sigma, zero_roots)
+    chosen = mode_order(lam, count)
+    lam, X = refine(M, C, K, lam[chosen], X[:, chosen], pencil)
     order = np.argsort(lam.imag, kind="stable")
     lam, X = lam[order], X[:, order]
+    check_rounding(pencil, lam, X)
     X = split_pairs(lam, X, M, C, K, N)
     return lam, X
+
+
+def _without_zero_roots(lam: np.ndarray, X: np.ndarray, zero_roots: int) -> tuple[np.ndarray, np.ndarray]:
+    if zero_roots == 0:
+        return lam, X
+    keep = np.sort(np.argsort(np.abs(lam), kind="stable")[zero_roots:])
+    return lam[keep], X[:, keep]
+
+
+def _complete_sparse(pencil: Pencil, count: int, sigma: complex, zero_roots: int) -> tuple[np.ndarray, np.ndarray]:
+    """Roots and vectors from ARPACK holding, provably (``certify``), every root with |lambda| <=
+    sqrt(2) Im lambda of the ``count``-th mode (each mode's |lambda| is at most that), or every
+    root when fewer than ``count`` modes exist."""
+    n = pencil.n
+    asked = 2 * count + 10 + zero_roots
+    while True:
+        lam, X = sparse_eig(pencil.M, pencil.C, pencil.K, asked, sigma, pencil)
+        chosen = mode_order(lam, count)
+        needed = math.sqrt(2) * float(lam[chosen[-1]].imag) if chosen.size == count else math.inf
+        if certify(pencil, lam, needed):
+            return _without_zero_roots(lam, X, zero_roots)
+        if 2 * asked >= n:  # ARPACK's reach: every root, densely, complete by construction
+            if n > DENSE_FALLBACK:
+                raise RuntimeError(f"eigensolver: the {count} lowest modes could not be proved complete "
+                                   f"with {asked} of the {2 * n} roots")
+            lam, X = dense_eig(pencil.M, pencil.C, pencil.K, float(np.real(sigma)))
+            return _without_zero_roots(lam, X, zero_roots)
+        asked *= 2

@@ -15,6 +15,7 @@ rotating-frame modes describe orbits relative to the rotor.
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import replace
 
@@ -22,8 +23,10 @@ import numpy as np
 import scipy.sparse as sps
 
 from ..rotor.system import RotorSystem
-from .eigen import blas_threads, dense_eig, lowest_roots, refine, sparse_eig, underdamped
+from ..rotor.pencil import Pencil
+from .eigen import all_roots, blas_threads, dense_eig, is_overdamped, lowest_roots, refine, rigid_shift, sparse_eig, underdamped
 from .results import ModalResult, Mode
+from .rigid import free_motions, zero_root_count
 from .roots import mac_matrix
 from .shapes import make_mode, make_modes, quarter_turn_free, signed_whirl
 from .tolerances import DENSE_LIMIT, Frame, Solver
@@ -63,15 +66,24 @@ def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -
     N = quarter_turn_free(system)
     if frame == "fixed":  # the pencil family's pencil, without hysteretic damping (its factor 0)
         pencil = system.pencils.at(speed)
-        lam, X = lowest_roots(pencil.M, pencil.C, pencil.K, k, chosen, N, pencil=pencil)
+        M, C, K = pencil.M, pencil.C, pencil.K
+        free, rigid = free_motions(system, speed)
+        zero_roots = zero_root_count(system, speed, free)
     else:
         base = without_hysteretic(system) if system.hysteretic else system
-        lam, X = lowest_roots(*frame_matrices(base, speed, frame), k, chosen, N)
-    result = make_modes(system, lam, X)
+        M, C, K = frame_matrices(base, speed, frame)
+        pencil, rigid, zero_roots = Pencil.of(M, C, K), (), 0
+    sigma = rigid_shift(M, K) if zero_roots else 0.0
+    lam_all, X_all = all_roots(pencil, k, chosen, sigma, zero_roots)
+    lam, X = lowest_roots(M, C, K, k, chosen, N, pencil=pencil, found=(lam_all, X_all))
+    result = make_modes(system, lam, X, speed)
     if system.hysteretic:
         result = [hysteretic_mode(system, speed, mode, chosen, frame, N) for mode in result]
         result.sort(key=lambda m: m.frequency_hz)
-    return ModalResult(speed, tuple(result), chosen, frame)
+    reach = math.sqrt(2) * (abs(lam[-1].imag) if lam.size == k else np.inf)
+    overdamped = lam_all[is_overdamped(lam_all) & (np.abs(lam_all) <= reach)]
+    overdamped = tuple(complex(z) for z in overdamped[np.argsort(np.abs(overdamped), kind="stable")])
+    return ModalResult(speed, tuple(result), chosen, frame, rigid, overdamped)
 
 
 def hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, frame: str, N) -> Mode:
@@ -95,7 +107,7 @@ def hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, 
             break
         j = int(np.argmax(mac_matrix(reference[:, None], X)[0]))
         lam, X = refine(M, C, K, lam[j:j + 1], X[:, j:j + 1])
-        mode = make_mode(system, lam[0], X[:, 0])
+        mode = make_mode(system, lam[0], X[:, 0], speed)
         reference = mode.shape[system.free]
         new = signed_whirl(mode, system)
         if abs(new - whirl) <= 1e-10 * abs(whirl):

@@ -69,21 +69,28 @@ class Mode:
 
 @dataclass(frozen=True)
 class ModalResult:
-    """The modes at one spin speed (rad/s), ascending damped frequency; solver "dense" | "sparse"."""
+    """The modes at one spin speed (rad/s), ascending damped frequency; solver "dense" | "sparse";
+    the rigid-body motions the supports and bearings leave free (``conegen.analysis.rigid``) and
+    the overdamped roots within the modes' range (``conegen.analysis.eigen``), apart."""
 
     speed: float
     modes: tuple[Mode, ...]
     solver: str
     frame: str = "fixed"
+    rigid_body: tuple[str, ...] = ()
+    overdamped: tuple[complex, ...] = ()
 
     @property
     def frequency_hz(self) -> np.ndarray:
         return np.array([m.frequency_hz for m in self.modes])
 
     def to_dict(self) -> dict:
-        """speed_rpm, solver, frame and the modes (``Mode.to_dict``) in ascending frequency."""
+        """speed_rpm, solver, frame, the modes (``Mode.to_dict``) in ascending frequency, the
+        rigid-body motions left free (their zero roots are not modes) and the overdamped roots
+        (damping ratio >= 1/sqrt(2), or real) up to sqrt(2) x the highest mode's frequency."""
         return {"speed_rpm": _rpm(self.speed), "solver": str(self.solver), "frame": str(self.frame),
-                "modes": [m.to_dict() for m in self.modes]}
+                "modes": [m.to_dict() for m in self.modes], "rigid_body": list(self.rigid_body),
+                "overdamped": [{**_complex(z), "damping_ratio": _number(-z.real / abs(z))} for z in self.overdamped]}
 
 
 @dataclass(frozen=True)

@@ -108,15 +108,19 @@ def split_pairs(lam: np.ndarray, X: np.ndarray, M, C, K, N) -> np.ndarray:
     return X
 
 
-def make_mode(system: RotorSystem, lam: complex, x_free: np.ndarray) -> Mode:
-    return make_modes(system, np.array([lam]), x_free[:, None])[0]
+def make_mode(system: RotorSystem, lam: complex, x_free: np.ndarray, spin: float = 0.0) -> Mode:
+    return make_modes(system, np.array([lam]), x_free[:, None], spin)[0]
 
 
-def make_modes(system: RotorSystem, lam: np.ndarray, X: np.ndarray) -> list[Mode]:
+def make_modes(system: RotorSystem, lam: np.ndarray, X: np.ndarray, spin: float = 0.0) -> list[Mode]:
     """The modes of roots ``lam`` and free-DOF vectors (columns of ``X``): full normalised
-    shapes (read-only), frequency, log decrement, damping ratio, whirl."""
+    shapes (read-only), frequency, log decrement, damping ratio, whirl relative to the spin
+    (``whirls`` names the sense against v -> w; a negative ``spin`` turns the other way, so
+    forward and backward swap: forward is always the spin's sense)."""
     shapes = normalise(system, system.expand(X))
     labels = whirls(system, shapes)
+    if spin < 0:
+        labels = [{"forward": "backward", "backward": "forward"}.get(label, label) for label in labels]
     modes = []
     for j, l in enumerate(lam):
         shape = shapes[:, j].copy()

@@ -28,9 +28,22 @@ FOLLOW_TOL = 1e-10
 WHIRL_AMPLITUDE = 1e-4
 #: |Im(V conj W)| / (|V|^2 + |W|^2) below which a node's orbit is a straight line (no vote).
 WHIRL_PLANAR = 1e-6
-#: Roots with a damping ratio -Re lambda / |lambda| above this are not reported as modes: heavily
-#: overdamped roots that a circulatory term (internal damping) or the rotating frame turns slightly
-#: complex (Im lambda ~ a fraction of Omega, log decrement ~ 1e6), not vibration modes.
-MAX_DAMPING_RATIO = 0.999
 #: Log decrement below -STABILITY_TOL counts as unstable (round-off of undamped modes is ~1e-12).
 STABILITY_TOL = 1e-8
+#: A rigid motion is free when the restraint of the bearings and axial load on it (or the damping's
+#: rank on the free ones) is below this fraction of the largest: their round-off (``rigid``).
+RIGID_TOL = 1e-10
+#: Roots with a damping ratio -Re lambda / |lambda| of 1/sqrt(2) or more are overdamped, not modes:
+#: above it the receptance of a single-DOF oscillator has no resonance peak (log decrement 2 pi).
+OVERDAMPED_RATIO = 0.7071067811865476
+#: A mode is refused when round-off of the matrices (relative eps per entry) could move it by more
+#: than this (relative; the first-order bound of ``eigen.rounding_bounds``, ~10x the error observed
+#: on the pinned shaft, nodal and condensed, 300 to 30,000 elements).
+ROUNDING_LIMIT = 1e-5
+#: The completeness certificate (``certify``) refines its samples of arg det P until neighbours
+#: differ by at most this (rad; an unresolved root turns it by up to pi between samples) ...
+CERTIFY_STEP = 0.7853981633974483
+#: ... with at most this many samples on the half circle (else no proof: the solver asks for more roots).
+CERTIFY_POINTS = 513
+#: Free DOFs up to which a sparse solve that cannot be proved complete falls back to the dense one.
+DENSE_FALLBACK = 4000

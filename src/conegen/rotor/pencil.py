@@ -221,3 +221,39 @@ class PencilFamily:
     @cached_property
     def mass_matrix(self) -> sps.csr_matrix:
         return self.patterns[0].matrix(self.mass)
+
+
+def log_determinant(pencil: Pencil, s: complex) -> complex:
+    """log det P(s) (its imaginary part, the argument, modulo 2 pi) from the LU of ``Pencil.factor``'s
+    kind: the band LU's diagonal and row interchanges, or SuperLU's diagonal of U and the parities
+    of its row and column permutations; -inf when P(s) is exactly singular."""
+    s = complex(s)
+    if pencil.banded:
+        mass, damping, stiffness = pencil.complex_bands
+        ab = mass * (s * s) + damping * s + stiffness
+        lu, pivots, info = lapack.zgbtrf(ab, pencil.band.lower, pencil.band.upper, overwrite_ab=1)
+        if info > 0:
+            return complex(-np.inf)
+        swaps = int(np.count_nonzero(pivots != np.arange(pivots.size)))
+        diagonal = lu[pencil.band.lower + pencil.band.upper]
+        return complex(np.sum(np.log(diagonal.astype(complex))) + 1j * np.pi * swaps)
+    try:
+        lu = spla.splu(pencil.matrix(s).astype(complex).tocsc())
+    except RuntimeError:
+        return complex(-np.inf)
+    swaps = _parity(lu.perm_r) + _parity(lu.perm_c)
+    return complex(np.sum(np.log(lu.U.diagonal().astype(complex))) + 1j * np.pi * swaps)
+
+
+def _parity(permutation: np.ndarray) -> int:
+    """0 for an even permutation, 1 for an odd one (n minus the number of cycles, mod 2)."""
+    seen = np.zeros(permutation.size, dtype=bool)
+    cycles = 0
+    for start in range(permutation.size):
+        if not seen[start]:
+            cycles += 1
+            j = start
+            while not seen[j]:
+                seen[j] = True
+                j = permutation[j]
+    return (permutation.size - cycles) % 2

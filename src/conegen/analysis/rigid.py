@@ -1,0 +1,87 @@
+"""Rigid-body motions: the four rigid motions of the shaft line, which of them the supports and
+bearings leave free, and the zero roots a free or under-constrained rotor gives the modal problem.
+
+The rigid motions of the element's DOFs (Nelson 1980's sign convention: Gamma = dv/dx,
+B = -dw/dx; shear coordinates zero): translations v = 1 and w = 1, rotations v = x, Gamma = 1
+and w = x, B = -1 (x the node's axial position). Shaft stiffness does no work on them
+(KE R = 0 to round-off, tested); supports remove the motions that move a fixed DOF, bearings
+and axial load restrain the rest through R^T K R. A motion is free when it lies in the null space
+of R^T K R over the admissible ones, to RIGID_TOL of the round-off scale of K on R.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+
+from ..rotor.system import RotorSystem
+from .tolerances import RIGID_TOL
+
+#: The rigid motions in the order of the columns of ``rigid_motions``.
+RIGID_MOTIONS = ("translation along v", "translation along w", "rotation in the v plane",
+                 "rotation in the w plane")
+
+
+def rigid_motions(system: RotorSystem) -> np.ndarray:
+    """The four rigid motions on the full DOF set (columns in the order of ``RIGID_MOTIONS``)."""
+    x = system.rotor.node_positions
+    dofs = system.dofs
+    R = np.zeros((system.n_dofs, 4))
+    R[dofs.lateral("v"), 0] = 1.0
+    R[dofs.lateral("w"), 1] = 1.0
+    R[dofs.lateral("v"), 2] = x
+    R[dofs.lateral("Gamma"), 2] = 1.0
+    R[dofs.lateral("w"), 3] = x
+    R[dofs.lateral("B"), 3] = -1.0
+    return R
+
+
+def free_motions(system: RotorSystem, speed: float) -> tuple[np.ndarray, tuple[str, ...]]:
+    """The rigid motions left free at spin speed ``speed`` (rad/s) by the supports, the bearings'
+    stiffness Kb(speed) and the axial load KA: an orthonormal basis on the free DOFs (columns) and a
+    description of each (``describe``). The restraint R^T (KA + Kb) R is formed without KE (which
+    does no work on R: its round-off, ~eps |KE|, would mask a soft bearing on a fine mesh); a motion
+    is free where it vanishes to RIGID_TOL of its largest value (exactly, with neither)."""
+    R = rigid_motions(system)
+    fixed = np.ones(system.n_dofs, dtype=bool)
+    fixed[system.free] = False
+    admissible = R @ sla.null_space(R[fixed]) if fixed.any() else R
+    if admissible.shape[1] == 0:
+        return np.zeros((system.free.size, 0)), ()
+    admissible, _ = np.linalg.qr(admissible)
+    Kb, _ = system.bearing_matrices(speed)
+    restraint = admissible.T @ ((system.KA + Kb) @ admissible)
+    values, vectors = np.linalg.eigh((restraint + restraint.T) / 2)
+    null = np.abs(values) <= RIGID_TOL * np.max(np.abs(values), initial=0.0)
+    free = (admissible @ vectors[:, null])[system.free]
+    return free, tuple(describe(R[system.free], column) for column in free.T)
+
+
+def describe(R: np.ndarray, motion: np.ndarray) -> str:
+    """The name of the rigid motion ``motion`` is (RIGID_MOTIONS), or 'rigid motion' with its
+    coefficients on them when it is a combination."""
+    coefficients, *_ = np.linalg.lstsq(R, motion, rcond=None)
+    coefficients /= np.max(np.abs(coefficients))
+    named = np.flatnonzero(np.abs(coefficients) > 1e-9)
+    if named.size == 1:
+        return RIGID_MOTIONS[named[0]]
+    planes = {("v" if j in (0, 2) else "w") for j in named}
+    if planes == {"v"} or planes == {"w"}:
+        plane = planes.pop()
+        length = coefficients[0 if plane == "v" else 1] / coefficients[2 if plane == "v" else 3]
+        return f"rotation in the {plane} plane about x = {-length:.6g} m"
+    return "rigid motion " + ", ".join(f"{coefficients[j]:+.3g} {RIGID_MOTIONS[j]}" for j in named)
+
+
+def zero_root_count(system: RotorSystem, speed: float, free: np.ndarray) -> int:
+    """The number of zero roots of lambda^2 M + lambda C + K when ``free`` (free DOFs) spans null(K):
+    two per free motion, less one per motion the damping acts on, the rank of F^T (Cb - Omega G) F
+    (internal damping, proportional to KE, does not act on them), to RIGID_TOL of its largest
+    singular value."""
+    if free.shape[1] == 0:
+        return 0
+    _, Cb = system.bearing_matrices(speed)
+    damping = system.reduce(Cb - speed * system.G)
+    singular = np.linalg.svd(free.T @ (damping @ free), compute_uv=False)
+    rank = int(np.sum(singular > RIGID_TOL * np.max(singular, initial=0.0))) if singular.max(initial=0) > 0 else 0
+    return 2 * free.shape[1] - rank
