@@ -53,9 +53,15 @@ from scipy.linalg import lapack
 from threadpoolctl import ThreadpoolController
 
 from ..rotor.pencil import Pencil
-from .shapes import split_pairs
 from .certify import certify
-from .tolerances import ARPACK_TOL, DENSE_FALLBACK, DENSE_LIMIT, OVERDAMPED_RATIO, ROUNDING_LIMIT
+from .shapes import split_pairs
+from .tolerances import (
+    ARPACK_TOL,
+    DENSE_FALLBACK,
+    DENSE_LIMIT,
+    OVERDAMPED_RATIO,
+    ROUNDING_LIMIT,
+)
 
 _CONTROLLER: list = []
 
@@ -304,7 +310,10 @@ def all_roots(pencil: Pencil, count: int, solver: str, sigma: complex = 0.0, zer
               ) -> tuple[np.ndarray, np.ndarray]:
     """Roots and free-DOF vectors holding every root with |lambda| <= sqrt(2) Im lambda of the
     ``count``-th mode (all roots, dense; sparse: proved, ``_complete_sparse``), without the
-    ``zero_roots`` rigid-body zero roots (the roots nearest 0)."""
+    ``zero_roots`` rigid-body zero roots (the roots nearest 0; the shift is then moved off 0,
+    ``rigid_shift``)."""
+    if zero_roots and sigma == 0:
+        sigma = rigid_shift(pencil.M, pencil.K)
     if solver == "dense":
         lam, X = dense_eig(pencil.M, pencil.C, pencil.K, float(np.real(sigma)))
         return _without_zero_roots(lam, X, zero_roots)

@@ -10,8 +10,13 @@ import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
 from ..rotor.system import RotorSystem
+from .definite import positive_definite
+from .eigen import IllConditioned
 from .results import Response, Static
+from .rigid import free_motions
 from .shapes import quarter_turn_free
+from .stability import stable_flags
+from .tolerances import ROUNDING_LIMIT
 
 
 def _response_solve(system: RotorSystem, speed: float, N):
@@ -33,7 +38,7 @@ def _response_solve(system: RotorSystem, speed: float, N):
 
 
 def unbalance_response(system: RotorSystem, speeds: Sequence[float], nodes: Sequence[int], *,
-                       progress: Callable[[int, int], None] | None = None) -> Response:
+                       progress: Callable[[int, int], None] | None = None, stability_modes: int = 12) -> Response:
     """Steady synchronous response to the unbalance, q = Re(X e^{i Omega t}):
 
         (K_eff + i Omega C_eff - Omega^2 M) X = F(Omega) = Omega^2 (Qc - i Qs)
@@ -52,9 +57,18 @@ def unbalance_response(system: RotorSystem, speeds: Sequence[float], nodes: Sequ
     internal damping of a synchronous forward whirl). Backward part, omega = -Omega,
     |omega - Omega| = 2 Omega: (i Omega Dh - Omega Dh N) X- / (2 Omega) = (i Dh + i Dh) X- / 2
     = i eta_h KE P- X. So Z gains + i Dh P- (needs supports fixing whole pairs).
-    ``progress(i, total)`` is called after each speed."""
+
+    A steady state exists only where the rotor is stable: ``Response.stable`` flags each speed
+    (``stability.stable_flags`` on the ``stability_modes`` lowest modes, and divergence); at an
+    unstable speed the solution is the particular solution, not what the rotor does. A model
+    without unbalance is an error. ``progress(i, total)`` is called after each speed."""
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     nodes = tuple(int(n) for n in nodes)
+    if not (np.any(system.Qc) or np.any(system.Qs)):
+        raise ValueError("unbalance: the model has no unbalance (add an [[unbalance]] table or a distributed "
+                         "unbalance): its response would be zero")
+    distinct, where = np.unique(speeds, return_inverse=True)  # the sweep runs over increasing speeds
+    stable = stable_flags(system, distinct, stability_modes)[where] if speeds.size else np.zeros(0, bool)
     N = quarter_turn_free(system) if system.hysteretic else None
     iv = system.dofs.lateral("v")[list(nodes)]
     iw = system.dofs.lateral("w")[list(nodes)]
@@ -66,9 +80,21 @@ def unbalance_response(system: RotorSystem, speeds: Sequence[float], nodes: Sequ
         v[s], w[s] = X[iv], X[iw]
         if progress is not None:
             progress(s + 1, speeds.size)
-    for a in (speeds, v, w):
+    for a in (speeds, v, w, stable):
         a.setflags(write=False)
-    return Response(speeds, nodes, v, w)
+    return Response(speeds, nodes, v, w, stable)
+
+
+def check_static(system: RotorSystem, speed: float, stiffness) -> None:
+    """A static solution exists and is stable: ``ValueError`` naming the rigid-body motions the
+    supports and bearings leave free (``conegen.analysis.rigid``), or saying the rotor has buckled
+    when its stiffness (symmetric part, axial load included) is not positive definite."""
+    _, names = free_motions(system, speed)
+    if names:
+        raise ValueError(f"static: the rotor is not held: free {', '.join(names)} (add a bearing or support)")
+    if not positive_definite(stiffness):
+        raise ValueError("static: the stiffness with the axial load is not positive definite: the shaft has "
+                         "buckled (a compressive axial_load beyond its buckling load), no static deflection exists")
 
 
 def static_deflection(system: RotorSystem, gravity: tuple[float, float] = (-9.80665, 0.0),
@@ -79,11 +105,20 @@ def static_deflection(system: RotorSystem, gravity: tuple[float, float] = (-9.80
     Reactions (forces on the rotor): at a support, R = (K q - F) at its fixed v, w DOFs
     (including the bearing stiffness of that node: the support carries what its fixed DOF
     would have carried); at a bearing, -Kb q at its free v, w. As KE and KA have the rigid
-    translation in their null space, the reactions and the weight sum to zero."""
+    translation in their null space, the reactions and the weight sum to zero. A rotor left free
+    or buckled is refused (``check_static``), so is a deflection that round-off could move by
+    more than ROUNDING_LIMIT (the bound of ``eigen.rounding_bounds`` on q)."""
     Kb, _ = system.bearing_matrices(speed)
     K = (system.KE + system.KA + Kb).tocsr()
     F = system.gravity_force(gravity)
-    q_free = spla.splu(system.reduce(K).tocsc()).solve(system.reduce(F))
+    K_free = system.reduce(K)
+    check_static(system, speed, K_free)
+    q_free = spla.splu(K_free.tocsc()).solve(system.reduce(F))
+    bound = np.finfo(float).eps * (np.abs(q_free) @ (abs(K_free) @ np.abs(q_free))) / abs(q_free @ (K_free @ q_free))
+    if not bound <= ROUNDING_LIMIT:
+        raise IllConditioned(f"static: the deflection is determined by the model's matrices only to {bound:.1e} "
+                             f"relative in double precision (limit {ROUNDING_LIMIT:g}): nodal shear coordinates "
+                             "on many short elements do this; use shear = \"condensed\" or fewer elements")
     q = system.expand(q_free)
     residual = K @ q - F
     free = np.zeros(system.n_dofs, dtype=bool)

@@ -22,9 +22,18 @@ from dataclasses import replace
 import numpy as np
 import scipy.sparse as sps
 
-from ..rotor.system import RotorSystem
 from ..rotor.pencil import Pencil
-from .eigen import all_roots, blas_threads, dense_eig, is_overdamped, lowest_roots, refine, rigid_shift, sparse_eig, underdamped
+from ..rotor.system import RotorSystem
+from .eigen import (
+    all_roots,
+    blas_threads,
+    dense_eig,
+    is_overdamped,
+    lowest_roots,
+    refine,
+    sparse_eig,
+    underdamped,
+)
 from .results import ModalResult, Mode
 from .rigid import free_motions, zero_root_count
 from .roots import mac_matrix
@@ -73,8 +82,7 @@ def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -
         base = without_hysteretic(system) if system.hysteretic else system
         M, C, K = frame_matrices(base, speed, frame)
         pencil, rigid, zero_roots = Pencil.of(M, C, K), (), 0
-    sigma = rigid_shift(M, K) if zero_roots else 0.0
-    lam_all, X_all = all_roots(pencil, k, chosen, sigma, zero_roots)
+    lam_all, X_all = all_roots(pencil, k, chosen, 0.0, zero_roots)
     lam, X = lowest_roots(M, C, K, k, chosen, N, pencil=pencil, found=(lam_all, X_all))
     result = make_modes(system, lam, X, speed)
     if system.hysteretic:

@@ -143,12 +143,15 @@ class Campbell:
 
 @dataclass(frozen=True)
 class Response:
-    """Steady unbalance response at ``nodes``: translations Re(X e^{i Omega t}), v and w (S, n_nodes)."""
+    """Steady unbalance response at ``nodes``: translations Re(X e^{i Omega t}), v and w (S, n_nodes);
+    ``stable`` (S): whether a steady state exists at each speed (False above an onset of
+    instability: the response there is not what the rotor does); None when not checked."""
 
     speeds: np.ndarray
     nodes: tuple[int, ...]
     v: np.ndarray
     w: np.ndarray
+    stable: np.ndarray | None = None
 
     @property
     def v_amplitude(self) -> np.ndarray:
@@ -178,12 +181,14 @@ class Response:
         return np.sqrt(np.maximum(d, 0.0) / 2)
 
     def to_dict(self) -> dict:
-        """speed_rpm (S) and per node: amplitudes (m) and phases (deg, from v) of v and w, the
-        orbit's semi-major axis (m), each per speed."""
+        """speed_rpm (S), stable (S: a steady state exists; None: not checked) and per node:
+        amplitudes (m) and phases (deg, from v) of v and w, the orbit's semi-major axis (m), each
+        per speed."""
         arrays = {"v_amplitude_m": self.v_amplitude, "v_phase_deg": self.v_phase_deg,
                   "w_amplitude_m": self.w_amplitude, "w_phase_deg": self.w_phase_deg,
                   "major_axis_m": self.major_axis}
         return {"speed_rpm": _rpms(self.speeds),
+                "stable": None if self.stable is None else [bool(x) for x in self.stable],
                 "nodes": [{"node": int(node), **{key: _numbers(values[:, j]) for key, values in arrays.items()}}
                           for j, node in enumerate(self.nodes)]}
 
@@ -191,17 +196,29 @@ class Response:
 @dataclass(frozen=True)
 class Stability:
     """Onset speed of instability (rad/s, None if stable over the range), the mode losing
-    stability there, and the lowest log decrement over the modes at each speed."""
+    stability there (None for a divergence), the lowest log decrement over the modes at each
+    speed (0 within the round-off of undamped modes, STABILITY_TOL), the largest growth rate of a
+    root that is not a mode at each speed (1/s, 0 without one: divergence), the kind of onset
+    ("flutter" | "divergence") and, when the onset could only be bracketed (hysteretic damping:
+    no converged root near it), the interval (rad/s) that holds it."""
 
     onset_speed: float | None
     mode: Mode | None
     log_dec: np.ndarray
+    divergence_rate: np.ndarray | None = None
+    kind: str | None = None
+    onset_interval: tuple[float, float] | None = None
 
     def to_dict(self) -> dict:
-        """onset_rpm (None: stable), mode (``Mode.to_dict`` or None), min_log_dec per sampled
-        speed (the sweep's speeds are the caller's: this result does not carry them)."""
+        """onset_rpm (None: stable), onset_kind, onset_interval_rpm (or None), mode
+        (``Mode.to_dict`` or None), min_log_dec and divergence_rate_per_s per sampled speed (the
+        sweep's speeds are the caller's: this result does not carry them)."""
+        rates = self.divergence_rate if self.divergence_rate is not None else np.zeros_like(self.log_dec)
         return {"onset_rpm": None if self.onset_speed is None else _rpm(self.onset_speed),
-                "mode": None if self.mode is None else self.mode.to_dict(), "min_log_dec": _numbers(self.log_dec)}
+                "onset_kind": self.kind,
+                "onset_interval_rpm": None if self.onset_interval is None else _rpms(np.array(self.onset_interval)),
+                "mode": None if self.mode is None else self.mode.to_dict(), "min_log_dec": _numbers(self.log_dec),
+                "divergence_rate_per_s": _numbers(rates)}
 
 
 @dataclass(frozen=True)

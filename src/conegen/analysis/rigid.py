@@ -41,7 +41,7 @@ def free_motions(system: RotorSystem, speed: float) -> tuple[np.ndarray, tuple[s
     stiffness Kb(speed) and the axial load KA: an orthonormal basis on the free DOFs (columns) and a
     description of each (``describe``). The restraint R^T (KA + Kb) R is formed without KE (which
     does no work on R: its round-off, ~eps |KE|, would mask a soft bearing on a fine mesh); a motion
-    is free where it vanishes to RIGID_TOL of its largest value (exactly, with neither)."""
+    is free where it vanishes to RIGID_TOL of |KA + Kb| on the motions (exactly, with neither)."""
     R = rigid_motions(system)
     fixed = np.ones(system.n_dofs, dtype=bool)
     fixed[system.free] = False
@@ -52,7 +52,7 @@ def free_motions(system: RotorSystem, speed: float) -> tuple[np.ndarray, tuple[s
     Kb, _ = system.bearing_matrices(speed)
     restraint = admissible.T @ ((system.KA + Kb) @ admissible)
     values, vectors = np.linalg.eigh((restraint + restraint.T) / 2)
-    null = np.abs(values) <= RIGID_TOL * np.max(np.abs(values), initial=0.0)
+    null = np.abs(values) <= RIGID_TOL * _scale(system.KA + Kb, admissible)
     free = (admissible @ vectors[:, null])[system.free]
     return free, tuple(describe(R[system.free], column) for column in free.T)
 
@@ -64,7 +64,7 @@ def describe(R: np.ndarray, motion: np.ndarray) -> str:
     coefficients /= np.max(np.abs(coefficients))
     named = np.flatnonzero(np.abs(coefficients) > 1e-9)
     if named.size == 1:
-        return RIGID_MOTIONS[named[0]]
+        return RIGID_MOTIONS[named[0]] + (" about x = 0 m" if named[0] >= 2 else "")
     planes = {("v" if j in (0, 2) else "w") for j in named}
     if planes == {"v"} or planes == {"w"}:
         plane = planes.pop()
@@ -76,12 +76,16 @@ def describe(R: np.ndarray, motion: np.ndarray) -> str:
 def zero_root_count(system: RotorSystem, speed: float, free: np.ndarray) -> int:
     """The number of zero roots of lambda^2 M + lambda C + K when ``free`` (free DOFs) spans null(K):
     two per free motion, less one per motion the damping acts on, the rank of F^T (Cb - Omega G) F
-    (internal damping, proportional to KE, does not act on them), to RIGID_TOL of its largest
-    singular value."""
+    (internal damping, proportional to KE, does not act on them), to RIGID_TOL of |Cb - Omega G|
+    on them."""
     if free.shape[1] == 0:
         return 0
     _, Cb = system.bearing_matrices(speed)
     damping = system.reduce(Cb - speed * system.G)
     singular = np.linalg.svd(free.T @ (damping @ free), compute_uv=False)
-    rank = int(np.sum(singular > RIGID_TOL * np.max(singular, initial=0.0))) if singular.max(initial=0) > 0 else 0
-    return 2 * free.shape[1] - rank
+    return 2 * free.shape[1] - int(np.sum(singular > RIGID_TOL * _scale(damping, free)))
+
+
+def _scale(matrix, basis: np.ndarray) -> float:
+    """The size |A| |x| of a matrix on unit vectors of a basis (what its round-off is relative to)."""
+    return float(np.max(np.linalg.norm(abs(matrix) @ np.abs(basis), axis=0), initial=0.0))

@@ -1,32 +1,54 @@
-"""Stability: the onset speed of instability, where the lowest log decrement crosses zero."""
+"""Stability: the onset speed of instability, by flutter (the lowest log decrement of the modes
+crossing zero) or by divergence (a real positive root: a buckled shaft, a negative stiffness)."""
 
 from __future__ import annotations
 
+import math
+import warnings
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from ..rotor.system import RotorSystem
 from ..units import check_speeds
-from .eigen import blas_threads
+from .definite import positive_definite
+from .eigen import all_roots, blas_threads, is_mode
 from .results import Mode, Stability
+from .rigid import free_motions, zero_root_count
 from .roots import bracketed_root
 from .sweep import Carried, Sweep
-from .tolerances import STABILITY_TOL
+from .tolerances import DENSE_LIMIT, STABILITY_TOL
+
+
+def divergence_rate(system: RotorSystem, speed: float, k: int) -> float:
+    """The largest growth rate Re lambda (1/s) of a root that is not a mode at ``speed`` (a real
+    positive root, or one damped negatively beyond the modes' ratio), 0 without one. Proved absent,
+    without a solve, when the symmetric part of the stiffness is positive definite
+    (``conegen.analysis.definite``); else from the roots of smallest |lambda| (``all_roots``,
+    rigid-body zero roots removed)."""
+    pencil = system.pencils.at(speed)
+    if positive_definite(pencil.K):
+        return 0.0
+    free, _ = free_motions(system, speed)
+    zero_roots = zero_root_count(system, speed, free)
+    solver = "dense" if system.free.size <= DENSE_LIMIT else "sparse"
+    lam, _ = all_roots(pencil, k, solver, 0.0, zero_roots)
+    growing = lam[np.isfinite(lam) & ~is_mode(lam) & (lam.real > STABILITY_TOL * np.abs(lam))]
+    return float(growing.real.max()) if growing.size else 0.0
 
 
 def stability(system: RotorSystem, speeds: Sequence[float], k: int = 12, *,
               progress: Callable[[int, int], None] | None = None) -> Stability:
-    """Onset of instability: the first speed where the lowest log decrement of the ``k``
-    lowest modes falls below zero. The modes at the sampled ``speeds`` come from one sweep
-    (``Sweep``: each speed continued from the one before, the modes ``modes`` gives); they
-    bracket the onset (the first sample with log decrement < -STABILITY_TOL after one with
-    >= -STABILITY_TOL; tolerance of the round-off of undamped modes), refined by
-    ``bracketed_root`` on min log_dec(Omega) + STABILITY_TOL to 1e-6 relative (the shift moves the
-    root by STABILITY_TOL / slope, negligible), each evaluation continued from the bracket's left
-    sample. If the first sample is already unstable the onset is that sample; None if every
-    sample is stable. ``progress(i, total)`` is called after each sampled speed (not during the
-    refinement)."""
+    """Onset of instability: the first speed where the lowest log decrement of the ``k`` lowest
+    modes falls below -STABILITY_TOL (flutter), or a root that is not a mode grows (divergence,
+    ``divergence_rate``). The modes at the sampled ``speeds`` come from one sweep (``Sweep``);
+    log decrements within STABILITY_TOL of zero (the round-off of undamped modes) are reported as
+    0. A flutter onset between two samples is refined by ``bracketed_root`` on min log_dec(Omega)
+    + STABILITY_TOL to 1e-6 relative, a divergence onset by bisection on its presence. With
+    hysteretic internal damping the whirl iteration has no consistent forward root near the
+    critical speed: the refinement stops at the first evaluation that does not converge and the
+    onset is reported as the interval still bracketing it (``Stability.onset_interval``).
+    ``progress(i, total)`` is called after each sampled speed."""
     speeds = check_speeds(speeds)
     if k < 1:
         raise ValueError(f"k: must be >= 1 ({k!r})")
@@ -34,31 +56,88 @@ def stability(system: RotorSystem, speeds: Sequence[float], k: int = 12, *,
         return _stability(system, speeds, k, progress)
 
 
-def _stability(system: RotorSystem, speeds: np.ndarray, k: int,
-               progress: Callable[[int, int], None] | None) -> Stability:
+class _Unconverged(Exception):
+    """The hysteretic whirl iteration did not converge at an evaluated speed."""
+
+
+def samples(system: RotorSystem, speeds: np.ndarray, k: int, progress: Callable[[int, int], None] | None = None):
+    """The sweep of ``stability`` at the sampled speeds: the least log decrement (0 within
+    STABILITY_TOL) and its mode, what the sweep carried after each speed (index i + 1: from
+    sample i), and the divergence rate, per speed."""
     sweep = Sweep(system, k)
-
-    def lowest(speed: float, carried: Carried | None) -> tuple[float, Mode, Carried | None]:
-        found, carried = sweep.modes(speed, carried)
-        mode = min(found, key=lambda m: m.log_dec)
-        return mode.log_dec, mode, carried
-
-    sampled, carried = [], [None]
+    sampled, carried, growth = [], [None], []
     for i, speed in enumerate(speeds):
-        log_dec, mode, after = lowest(speed, carried[-1])
+        try:
+            log_dec, mode, after = _lowest(sweep, speed, carried[-1])
+        except _Unconverged:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                log_dec, mode, after = _lowest(sweep, speed, carried[-1], strict=False)
         sampled.append((log_dec, mode))
         carried.append(after)
+        growth.append(divergence_rate(system, speed, k))
         if progress is not None:
             progress(i + 1, speeds.size)
     log_dec = np.array([d for d, _ in sampled])
-    log_dec.setflags(write=False)
-    unstable = np.flatnonzero(log_dec < -STABILITY_TOL)
+    log_dec[np.abs(log_dec) <= STABILITY_TOL] = 0.0
+    growth = np.array(growth)
+    for array in (log_dec, growth):
+        array.setflags(write=False)
+    return sweep, log_dec, [m for _, m in sampled], carried, growth
+
+
+def stable_flags(system: RotorSystem, speeds: np.ndarray, k: int = 12) -> np.ndarray:
+    """Per speed, whether the ``k`` lowest modes are damped (log decrement >= -STABILITY_TOL) and
+    no root diverges: where a steady forced response exists."""
+    _, log_dec, _, _, growth = samples(system, speeds, k)
+    return (log_dec >= -STABILITY_TOL) & (growth == 0)
+
+
+def _lowest(sweep: Sweep, speed: float, carried: Carried | None, strict: bool = True
+            ) -> tuple[float, Mode | None, Carried | None]:
+    """The least log decrement of the sweep's modes at ``speed`` and its mode (inf and None without
+    modes); ``strict``: ``_Unconverged`` when the hysteretic whirl iteration did not converge."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RuntimeWarning)
+        found, carried = sweep.modes(speed, carried)
+    if strict and any("did not converge" in str(w.message) for w in caught):
+        raise _Unconverged
+    if not found:
+        return math.inf, None, carried
+    mode = min(found, key=lambda m: m.log_dec)
+    return mode.log_dec, mode, carried
+
+
+def _stability(system: RotorSystem, speeds: np.ndarray, k: int,
+               progress: Callable[[int, int], None] | None) -> Stability:
+    sweep, log_dec, sampled, carried, growth = samples(system, speeds, k, progress)
+
+    def lowest(speed: float, carried: Carried | None):
+        return _lowest(sweep, speed, carried)
+
+    unstable = np.flatnonzero((log_dec < -STABILITY_TOL) | (growth > 0))
     if unstable.size == 0:
-        return Stability(None, None, log_dec)
+        return Stability(None, None, log_dec, growth)
     i = int(unstable[0])
+    kind = "divergence" if growth[i] > 0 else "flutter"
     if i == 0:
-        return Stability(float(speeds[0]), sampled[0][1], log_dec)
+        return Stability(float(speeds[0]), sampled[0] if kind == "flutter" else None, log_dec, growth, kind)
+    low, high = float(speeds[i - 1]), float(speeds[i])
+    if kind == "divergence":
+        while high - low > 1e-6 * high:
+            middle = (low + high) / 2
+            low, high = (low, middle) if divergence_rate(system, middle, k) > 0 else (middle, high)
+        return Stability(high, None, log_dec, growth, kind)
     left = carried[i]  # what the sweep carried from sample i - 1
-    onset = bracketed_root(lambda s: lowest(s, left)[0] + STABILITY_TOL, speeds[i - 1], speeds[i],
-                           xtol=1e-7 * speeds[i], rtol=1e-6)
-    return Stability(float(onset), lowest(onset, left)[1], log_dec)
+    bracket = [low, high]
+
+    def margin(speed: float) -> float:
+        value = lowest(speed, left)[0] + STABILITY_TOL
+        bracket[0 if value > 0 else 1] = speed
+        return value
+
+    try:
+        onset = bracketed_root(margin, low, high, xtol=1e-7 * high, rtol=1e-6)
+    except _Unconverged:
+        return Stability(bracket[1], sampled[i], log_dec, growth, kind, (bracket[0], bracket[1]))
+    return Stability(float(onset), lowest(onset, left)[1], log_dec, growth, kind)

@@ -14,6 +14,7 @@ from ..rotor.system import RotorSystem
 from .eigen import dense_eigvals, is_underdamped, lowest_roots, null_vectors, refine_steps
 from .modal import modes
 from .results import Mode
+from .rigid import free_motions, zero_root_count
 from .roots import assignment, mac, mac_matrix
 from .shapes import make_mode, make_modes, quarter_turn_free, residual, residuals, split_pairs
 from .tolerances import CONTINUATION_MARGIN, CONTINUATION_STEP, CONTINUATION_TOL, DENSE_LIMIT, FOLLOW_STEPS, FOLLOW_TOL
@@ -67,7 +68,7 @@ class Sweep:
         M, C, K = pencil.M, pencil.C, pencil.K
         continued = self._continue(pencil, carried) if carried is not None else None
         if continued is None:
-            found = self._solved(pencil)
+            found = self._solved(pencil, speed)
         else:
             self.continued += 1
             found = continued[0]
@@ -77,10 +78,13 @@ class Sweep:
         X = split_pairs(lam, X, M, C, K, self.N)
         return tuple(make_modes(self.system, lam, X)), found
 
-    def _solved(self, pencil: Pencil) -> Carried:
-        """The full solve (``modes``'s) of the ``keep`` lowest roots, ascending |lambda|."""
+    def _solved(self, pencil: Pencil, speed: float) -> Carried:
+        """The full solve (``modes``'s) of the ``keep`` lowest roots, ascending |lambda|, without
+        the rigid-body zero roots (``conegen.analysis.rigid``)."""
         self.solved += 1
-        lam, X = lowest_roots(pencil.M, pencil.C, pencil.K, self.keep, self.solver, self.N, pencil=pencil)
+        zero_roots = zero_root_count(self.system, speed, free_motions(self.system, speed)[0])
+        lam, X = lowest_roots(pencil.M, pencil.C, pencil.K, self.keep, self.solver, self.N, pencil=pencil,
+                              zero_roots=zero_roots)
         order = np.argsort(np.abs(lam), kind="stable")
         return Carried(lam[order], X[:, order])
 
@@ -105,7 +109,7 @@ class Sweep:
         M, C, K = pencil.M, pencil.C, pencil.K
         continued = self._continue(pencil, carried, assign) if carried is not None else None
         if continued is None:
-            found = self._solved(pencil)
+            found = self._solved(pencil, speed)
             assigned = assign(found.vectors[:, :self.count])
             lam, X = found.roots[assigned], found.vectors[:, assigned]
         else:

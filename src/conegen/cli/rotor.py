@@ -55,10 +55,17 @@ def _modes(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(result.to_dict())
         return 0
-    print(f"{system.rotor.name}: {len(result.modes)} modes at {args.speed:g} rev/min ({result.solver})")
+    print(f"{system.rotor.name}: {len(result.modes)} modes at {args.speed:g} rev/min ({result.solver}; "
+          f"whirl relative to the spin)")
     print(f"{'#':>3} {'frequency (Hz)':>15} {'whirl':>9} {'log dec':>11} {'damping ratio':>14}")
     for i, mode in enumerate(result.modes):
         print(f"{i:>3} {mode.frequency_hz:15.4f} {mode.whirl:>9} {mode.log_dec:11.4g} {mode.damping_ratio:14.4g}")
+    if result.rigid_body:
+        print(f"rigid-body motions left free (zero roots, not listed): {', '.join(result.rigid_body)}")
+    for root in result.overdamped:
+        kind = "divergence (real positive root)" if root.real > 0 else "overdamped"
+        print(f"not a mode: {kind} root {root.real:.6g} {root.imag:+.6g}i 1/s (damping ratio "
+              f"{-root.real / abs(root):.4g})")
     return 0
 
 
@@ -98,6 +105,12 @@ def _unbalance(args: argparse.Namespace) -> int:
             raise UsageError(f"--node {node}: out of range (0..{last})")
     with Progress("unbalance", len(args.speeds)) as progress:
         result = unbalance_response(system, args.speeds * RPM, args.node, progress=progress.callback)
+    unstable = ~result.stable
+    if unstable.any():
+        rpm = args.speeds[unstable]
+        print(f"conegen unbalance: warning: no steady state at {unstable.sum()} of {unstable.size} speeds "
+              f"({rpm.min():g} to {rpm.max():g} rev/min): the rotor is unstable there; those responses are "
+              f"flagged \"stable\": false", file=sys.stderr)
     if args.plot:
         from ..plots import plot_unbalance_response
 
@@ -112,7 +125,8 @@ def _unbalance(args: argparse.Namespace) -> int:
         print(f"  {'rpm':>10} {'|v|':>11} {'phase v':>8} {'|w|':>11} {'phase w':>8} {'major':>11}")
         for s, rpm in enumerate(args.speeds):
             v, v_phase, w, w_phase, major = (column[s, j] for column in columns)
-            print(f"  {rpm:10.1f} {v:11.4e} {v_phase:8.1f} {w:11.4e} {w_phase:8.1f} {major:11.4e}")
+            note = "" if result.stable[s] else "  unstable: not a steady state"
+            print(f"  {rpm:10.1f} {v:11.4e} {v_phase:8.1f} {w:11.4e} {w_phase:8.1f} {major:11.4e}{note}")
     return 0
 
 
@@ -130,11 +144,19 @@ def _stability(args: argparse.Namespace) -> int:
     if args.json:  # the sampled speeds are the command's: a Stability does not carry them
         _print_json({"speed_rpm": [float(x) for x in args.speeds], **result.to_dict()})
         return 0
+    name = system.rotor.name
     if result.onset_speed is None:
-        print(f"{system.rotor.name}: stable from {args.speeds[0]:g} to {args.speeds[-1]:g} rev/min "
-              f"(least log dec {result.log_dec.min():.4g})")
+        print(f"{name}: stable from {args.speeds[0]:g} to {args.speeds[-1]:g} rev/min "
+              f"(least log dec {result.log_dec.min():.4g}, of the {args.modes} lowest modes)")
+    elif result.kind == "divergence":
+        print(f"{name}: divergence (a real positive root: buckled or negative stiffness) from "
+              f"{result.onset_speed / RPM:.1f} rev/min, growth rate {result.divergence_rate.max():.4g} 1/s")
+    elif result.onset_interval is not None:
+        low, high = (x / RPM for x in result.onset_interval)
+        print(f"{name}: onset of instability between {low:.1f} and {high:.1f} rev/min (hysteretic damping: "
+              f"no converged root inside): {result.mode.frequency_hz:.3f} Hz, {result.mode.whirl} whirl")
     else:
-        print(f"{system.rotor.name}: onset of instability at {result.onset_speed / RPM:.1f} rev/min: "
+        print(f"{name}: onset of instability at {result.onset_speed / RPM:.1f} rev/min: "
               f"{result.mode.frequency_hz:.3f} Hz, {result.mode.whirl} whirl")
     return 0
 
