@@ -41,6 +41,9 @@ def test_non_finite_values_are_null():
     node = roundtrip(response.to_dict())["nodes"][0]
     assert node["node"] == 3 and node["v_amplitude_m"] == [0.0, None] and node["w_phase_deg"] == [90.0, 0.0]
     assert set(node) == {"node", "v_amplitude_m", "v_phase_deg", "w_amplitude_m", "w_phase_deg", "major_axis_m"}
+    assert roundtrip(response.to_dict())["stable"] is None
+    flagged = Response(response.speeds, (3,), response.v, response.w, np.array([True, False]))
+    assert roundtrip(flagged.to_dict())["stable"] == [True, False]
 
 
 def test_speeds_come_back_in_rev_min_as_typed():
@@ -51,7 +54,9 @@ def test_speeds_come_back_in_rev_min_as_typed():
     stability = Stability(None, None, np.zeros(41))
     response = Response(rpm * RPM, (), np.zeros((41, 0), complex), np.zeros((41, 0), complex))
     assert roundtrip(response.to_dict())["speed_rpm"] == rpm.tolist()
-    assert roundtrip(stability.to_dict()) == {"onset_rpm": None, "mode": None, "min_log_dec": [0.0] * 41}
+    assert roundtrip(stability.to_dict()) == {"onset_rpm": None, "onset_kind": None, "onset_interval_rpm": None,
+                                              "mode": None, "min_log_dec": [0.0] * 41,
+                                              "divergence_rate_per_s": [0.0] * 41}
 
 
 def test_a_campbell_document_names_tracks():

@@ -334,7 +334,7 @@ def test_progress_only_on_a_terminal():
     controller, terminal = pty.openpty()
     fcntl.ioctl(terminal, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # a 100-column terminal
     try:
-        result = subprocess.run([sys.executable, "-m", "conegen", "unbalance", PINNED, "--speeds", "0:20000:4",
+        result = subprocess.run([sys.executable, "-m", "conegen", "unbalance", OVERHUNG, "--speeds", "0:20000:4",
                                  "--node", "10", "--json"], stdout=subprocess.PIPE, stderr=terminal, cwd=ROOT,
                                 env=ENV, timeout=180)
         os.close(terminal)
