@@ -162,9 +162,41 @@ def _static(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from ..rotor.export import export_matrices
 
-    written = export_matrices(_load(args), args.out, format=args.format)
-    print(f"wrote {len(written)} files to {args.out}: " + ", ".join(p.name for p in written))
+    written = export_matrices(_load(args), args.out, format=args.format, speed=args.speed * RPM)
+    print(f"wrote {len(written)} files to {args.out} (bearings and seals at {args.speed:g} rev/min): "
+          + ", ".join(p.name for p in written))
     return 0
+
+
+def _output_folder(text: str) -> Path:
+    """``--out``: a folder name, not empty (an empty name would be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty folder name")
+    return Path(text)
+
+
+class _KeepLines(argparse.HelpFormatter):
+    """Help text wrapped as usual, but a text of several lines (the epilog's table of files) kept as written."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        if "\n" not in text:
+            return super()._fill_text(text, width, indent)
+        return "".join(indent + line for line in text.splitlines(keepends=True))
+
+
+EXPORT_FILES = """\
+files written, one folder replaced whole in one step (<format> is --format; conegen.rotor.export):
+  M.<format>    mass
+  C.<format>    damping: bearings and seals at --speed + viscous internal damping
+  K.<format>    stiffness: elastic (bending + shear) + bearings and seals at --speed
+  G.<format>    gyroscopic (enters the damping as -Omega G)
+  KC.<format>   circulatory of viscous internal damping (enters the stiffness as -Omega KC)
+  KA.<format>   axial-load (geometric) stiffness, not included in K
+  CH.<format>   hysteretic internal damping / |omega - Omega| (only with eta_h > 0)
+  KCH.<format>  its circulatory matrix / |omega - Omega| (only with eta_h > 0)
+  dofs.csv      the DOF table: index,node,dof,side
+  free.csv      index: the DOFs not held by a support
+"""
 
 
 def add_commands(sub) -> None:
@@ -220,6 +252,12 @@ def add_commands(sub) -> None:
     static.add_argument("--speed", type=finite, default=0.0, metavar="RPM",
                         help="speed for speed-dependent bearings (default 0)")
     export = command("export", "write the global matrices (npz or MatrixMarket) and the DOF table", _export,
-                     "M, C, K, G, KC, KA on the full DOF set, dofs.csv and free.csv (conegen.rotor.export).", has_json=False)
-    export.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
-    export.add_argument("--format", choices=("npz", "mtx"), default="npz")
+                     "M, C, K, G, KC, KA on the full DOF set, dofs.csv and free.csv as one folder "
+                     "(conegen.rotor.export), the bearings and seals evaluated at --speed.", has_json=False)
+    export.formatter_class, export.epilog = _KeepLines, EXPORT_FILES
+    export.add_argument("--out", type=_output_folder, required=True, metavar="DIR",
+                        help="output folder, new or an earlier export's (replaced whole)")
+    export.add_argument("--format", choices=("npz", "mtx"), default="npz", help="matrix file format (npz)")
+    export.add_argument("--speed", type=finite, default=0.0, metavar="RPM",
+                        help="spin speed, rev/min, at which the speed-dependent bearing and seal damping and "
+                             "stiffness in C and K are evaluated (default 0)")
