@@ -2,6 +2,14 @@
 
 from __future__ import annotations
 
+import errno
+import os
+import signal
+import stat
+import subprocess
+import sys
+import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -97,3 +105,133 @@ def test_concurrent_writers_of_one_target(tmp_path):
         list(pool.map(lambda text: files.write_atomic(target, text), versions))
     assert target.read_text() in versions
     assert [p.name for p in tmp_path.iterdir()] == ["shared.txt"]
+
+
+# --------------------------------------------------------------------------- signals, stale temporaries
+
+#: A writer in its own process: fills a temporary of TARGET (an argument), says "ready", then waits to be killed.
+SLOW_WRITER = """
+import sys, time
+from conegen import files
+with files.atomic_path(sys.argv[1]) as tmp:
+    tmp.write_text("partial")
+    print("ready", flush=True)
+    time.sleep(60)
+"""
+
+
+def start_writer(script: str, *args: str) -> subprocess.Popen:
+    """``script`` in a new Python process, returned once it prints "ready" (its temporary exists)."""
+    process = subprocess.Popen([sys.executable, "-c", script, *args], stdout=subprocess.PIPE, text=True)
+    assert process.stdout.readline() == "ready\n"
+    return process
+
+
+def hidden(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+def test_sigterm_removes_the_temporary_and_dies_of_the_signal(tmp_path):
+    target = tmp_path / "out.json"
+    target.write_text("previous")
+    writer = start_writer(SLOW_WRITER, str(target))
+    assert len(hidden(tmp_path)) == 1
+    writer.send_signal(signal.SIGTERM)
+    assert writer.wait(timeout=30) == -signal.SIGTERM
+    assert [p.name for p in tmp_path.iterdir()] == ["out.json"] and target.read_text() == "previous"
+
+
+def test_after_sigkill_the_next_write_removes_the_stale_temporary(tmp_path):
+    """SIGKILL cannot be handled: the temporary stays; the next write into the folder, in another
+    process, removes it (its process is gone), but neither the temporary of a live writer nor a
+    hidden file that is not conegen's."""
+    target = tmp_path / "out.json"
+    killed = start_writer(SLOW_WRITER, str(target))
+    killed.kill()
+    assert killed.wait(timeout=30) == -signal.SIGKILL
+    (stale,) = hidden(tmp_path)
+    (tmp_path / ".notes.tmp").write_text("the user's")
+    alive = start_writer(SLOW_WRITER, str(tmp_path / "other.json"))
+    try:
+        (live,) = set(hidden(tmp_path)) - {stale, ".notes.tmp"}
+        subprocess.run([sys.executable, "-c", "import sys; from conegen import files; files.write_atomic(sys.argv[1], 'x')",
+                        str(target)], check=True)
+        assert hidden(tmp_path) == sorted([live, ".notes.tmp"]) and target.read_text() == "x"
+    finally:
+        alive.kill()
+        alive.wait(timeout=30)
+
+
+def test_sigterm_handler_only_while_a_temporary_is_open(tmp_path):
+    """The handler is installed for the write and the default restored after; a handler of the
+    program's own is left alone (and a temporary then is removed by the exception it raises)."""
+    assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
+    with files.atomic_path(tmp_path / "a.txt") as tmp:
+        assert signal.getsignal(signal.SIGTERM) != signal.SIG_DFL
+        tmp.write_text("a")
+    assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
+
+    def own(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, own)
+    try:
+        with pytest.raises(KeyboardInterrupt), files.atomic_path(tmp_path / "b.txt") as tmp:
+            assert signal.getsignal(signal.SIGTERM) is own
+            tmp.write_text("b")
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5)
+        assert signal.getsignal(signal.SIGTERM) is own
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]
+
+
+# --------------------------------------------------------------------------- modes, symlinks, errors
+
+@pytest.mark.parametrize("mode", [0o600, 0o640, 0o444])
+def test_a_rewritten_file_keeps_its_mode(tmp_path, mode):
+    target = tmp_path / "secret.json"
+    target.write_text("previous")
+    target.chmod(mode)
+    files.write_atomic(target, "new")
+    assert stat.S_IMODE(target.stat().st_mode) == mode and target.read_text() == "new"
+    with files.atomic_path(target) as tmp:  # a writer opening the temporary by name
+        tmp.write_bytes(b"again")
+    assert stat.S_IMODE(target.stat().st_mode) == mode and target.read_bytes() == b"again"
+
+
+def test_a_symlink_planted_at_the_temporary_name_is_not_followed(tmp_path, monkeypatch):
+    """A symlink where the temporary would go (the former fixed name, and the first name drawn)
+    is never opened: the write goes to a new name, the symlink's target is untouched."""
+    victim = tmp_path / "victim"
+    victim.write_text("untouched")
+    folder = tmp_path / "out"
+    folder.mkdir()
+    target = folder / "out.json"
+    former = folder / f".out.{os.getpid()}-{threading.get_ident()}.tmp.json"
+    planted = folder / f".out.conegen-{os.getpid()}-{'0' * 16}.tmp.json"
+    for link in (former, planted):
+        link.symlink_to(victim)
+    names = iter([planted, folder / f".out.conegen-{os.getpid()}-{'1' * 16}.tmp.json"])
+    monkeypatch.setattr(files, "_temporary_name", lambda path: next(names), raising=False)
+    files.write_atomic(target, "written")
+    assert target.read_text() == "written" and not target.is_symlink()
+    assert victim.read_text() == "untouched"
+    assert sorted(p.name for p in folder.iterdir()) == sorted(["out.json", former.name, planted.name])
+
+
+def test_write_errors_name_the_users_path(tmp_path):
+    target = tmp_path / "out.json"
+    target.mkdir()  # a folder where the file goes: the rename fails
+    (target / "inside").write_text("")
+    with pytest.raises(OSError) as error:
+        files.write_atomic(target, "x")
+    assert str(target) in str(error.value) and ".tmp" not in str(error.value)
+    full = tmp_path / "full.bin"
+    with pytest.raises(OSError) as error:
+        with files.atomic_path(full) as tmp:
+            raise OSError(errno.ENOSPC, "No space left on device", str(tmp))
+    assert error.value.errno == errno.ENOSPC and error.value.filename == str(full)
+    assert ".tmp" not in str(error.value)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.json"]
