@@ -193,9 +193,109 @@ def test_damaged_cache_entry_is_recomputed(tmp_path):
     geometry = el.ConeGeometry(30.0, 0.1)
     path = tmp_path / f"{el.cache_key(geometry, E, NU, COARSE, None)}.json"
     path.write_text("{not json")
-    result = el.study(0.1, (30.0,), mesh=COARSE, harmonic=None, cache=tmp_path)
+    with pytest.warns(elasticity_cache.CacheEntryWarning, match="not valid JSON"):
+        result = el.study(0.1, (30.0,), mesh=COARSE, harmonic=None, cache=tmp_path)
     assert result.from_cache == (False,) and result.convergence[0].harmonic is None
     assert json.loads(path.read_text())["key"] == path.stem
+
+
+def test_an_edited_entry_is_recomputed_not_reported(coarse_study, tmp_path):
+    """One changed digit in a real entry (the 0-deg cone's finest flexibility): the checksum catches it,
+    the cone is solved again (one line on the progress stream names the entry), the numbers are the
+    first run's, and nothing reads "nan"."""
+    first, cache = coarse_study
+    for entry in cache.iterdir():
+        (tmp_path / entry.name).write_bytes(entry.read_bytes())
+    path = tmp_path / f"{el.cache_key(el.ConeGeometry(0.0, 0.1), E, NU, COARSE, (32, 8))}.json"
+    text = path.read_text()
+    number = json.dumps(json.loads(text)["levels"][-1]["flexibility"][0][0])
+    edited = number[:3] + str((int(number[3]) + 1) % 10) + number[4:]
+    assert text.count(number) == 1
+    path.write_text(text.replace(number, edited))
+    lines = []
+    again = el.study(0.1, (0.0, 45.0), mesh=COARSE, harmonic=(32, 8), cache=tmp_path, progress=lines.append)
+    assert again.from_cache == (False, True)
+    assert again.K_elasticity == first.K_elasticity and again.ratio("K12") == first.ratio("K12")
+    assert [c.K for c in again.convergence] == [c.K for c in first.convergence]
+    (warning,) = [line for line in lines if line.startswith("warning:")]
+    assert warning == f"warning: elasticity cache entry {path}: its checksum does not match its content; recomputed"
+    assert "nan" not in " ".join(lines).lower() and "nan" not in json.dumps(_numbers(again)).lower()
+
+
+def fake_solver(calls: list):
+    """A stand-in for ``solve_cone`` (counted in ``calls``): levels of the mesh's counts with a
+    positive definite flexibility, and the two harmonic references."""
+    def solve(geometry, young, nu, mesh, harmonic):
+        calls.append(geometry)
+        def level(counts, k):
+            return el.LevelResult(tuple(counts), 100 * (k + 1), ((2e-6 * (1 + k / 10), 1e-5), (1e-5, 1e-3)), 0.25)
+        levels = [level(mesh.level(k), k) for k in range(mesh.levels)]
+        references = [] if harmonic is None else [level((harmonic[0] // 2, harmonic[1] // 2), 0), level(harmonic, 1)]
+        return levels, references
+    return solve
+
+
+def resigned(path, change):
+    """Edit an entry's JSON by ``change`` and give it the checksum of its new content (what the schema must catch)."""
+    data = json.loads(path.read_text())
+    change(data)
+    data.pop("checksum")
+    path.write_text(json.dumps({"checksum": elasticity_cache.checksum(data), **data}))
+
+
+def _set_level(index, key, value):
+    return lambda data: data["levels"][index].__setitem__(key, value)
+
+
+CORRUPTIONS = {
+    "changed digit": lambda p: p.write_text(p.read_text().replace('"dofs": 200', '"dofs": 201')),
+    "truncated": lambda p: p.write_bytes(p.read_bytes()[: len(p.read_bytes()) // 2]),
+    "folder": lambda p: (p.unlink(), p.mkdir(), (p / "inside").write_text("")),
+    "no checksum": lambda p: p.write_text(json.dumps({k: v for k, v in json.loads(p.read_text()).items()
+                                                      if k != "checksum"})),
+    "nan": lambda p: resigned(p, _set_level(1, "flexibility", [[math.nan, 1e-5], [1e-5, 1e-3]])),
+    "empty levels": lambda p: resigned(p, lambda data: data.__setitem__("levels", [])),
+    "1x1 flexibility": lambda p: resigned(p, _set_level(0, "flexibility", [[2e-6]])),
+    "singular flexibility": lambda p: resigned(p, _set_level(2, "flexibility", [[1.0, 1.0], [1.0, 1.0]])),
+    "other counts": lambda p: resigned(p, _set_level(0, "counts", [4, 2, 2])),
+    "no harmonic": lambda p: resigned(p, lambda data: data.__setitem__("harmonic", [])),
+    "dofs a bool": lambda p: resigned(p, _set_level(0, "dofs", True)),
+    "other inputs": lambda p: resigned(p, lambda data: data["inputs"]["material"].__setitem__("nu", 0.25)),
+}
+
+
+@pytest.mark.parametrize("corruption", list(CORRUPTIONS))
+def test_a_bad_entry_is_recomputed(tmp_path, monkeypatch, corruption):
+    """Every malformed entry is recomputed (counted: the solver runs again), reported in one line
+    naming it, and rewritten, so that the next call is a hit; nothing is read from it."""
+    calls = []
+    monkeypatch.setattr(elasticity_cache, "solve_cone", fake_solver(calls))
+    geometry, harmonic = el.ConeGeometry(30.0, 0.1), (32, 8)
+    arguments = (geometry, E, NU, COARSE, harmonic, tmp_path, False)
+    fresh = elasticity_cache.cached_cone(*arguments)
+    assert fresh[2] is False and len(calls) == 1 and elasticity_cache.cached_cone(*arguments) == (*fresh[:2], True)
+    path = tmp_path / f"{el.cache_key(geometry, E, NU, COARSE, harmonic)}.json"
+    CORRUPTIONS[corruption](path)
+    warnings = []
+    assert elasticity_cache.cached_cone(*arguments, warn=warnings.append) == (*fresh[:2], False)
+    assert len(calls) == 2
+    (warning,) = warnings
+    assert warning.startswith(f"elasticity cache entry {path}: ") and warning.endswith("; recomputed")
+    assert "\n" not in warning
+    assert elasticity_cache.cached_cone(*arguments) == (*fresh[:2], True) and len(calls) == 2
+
+
+def test_an_unwritable_cache_leaves_the_result_uncached(tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(elasticity_cache, "solve_cone", fake_solver(calls))
+    blocked = tmp_path / "cache"
+    blocked.write_text("a file where the cache folder goes")
+    warnings = []
+    levels, references, hit = elasticity_cache.cached_cone(el.ConeGeometry(30.0, 0.1), E, NU, COARSE, None, blocked,
+                                                           False, warn=warnings.append)
+    assert not hit and len(levels) == COARSE.levels and references == [] and len(calls) == 1
+    (warning,) = warnings
+    assert warning.startswith(f"elasticity cache entry {blocked}/") and "not cached" in warning
 
 
 def test_cache_key_changes_with_every_input(monkeypatch):

@@ -81,13 +81,15 @@ def study(length: float = DEFAULT_LENGTH, angles_deg: Sequence[float] = ANGLES_D
           cache: Path | str | None = DEFAULT_CACHE, recompute: bool = False,
           progress: Callable[[str], None] | None = None) -> ElasticityComparison:
     """Fig. 8 at one length: every angle's mesh study (cached per cone as JSON by ``cache_key``; ``cache``
-    None: no cache; ``recompute``: solve again and overwrite), the element, the ratios."""
+    None: no cache; ``recompute``: solve again and overwrite; a bad entry, recomputed, is reported through
+    ``progress``), the element, the ratios."""
     start = time.perf_counter()
+    warn = None if progress is None else (lambda text: progress(f"warning: {text}"))  # else a CacheEntryWarning
     studies, elements, hits = [], [], []
     for angle in angles_deg:
         geometry = ConeGeometry(float(angle), float(length))
         levels, references, hit = cached_cone(geometry, young, nu, mesh, harmonic,
-                                              None if cache is None else Path(cache), recompute)
+                                              None if cache is None else Path(cache), recompute, warn)
         studies.append(convergence(float(angle), levels, references))
         elements.append(stiffness_terms(element_stiffness(geometry, young, nu)))
         hits.append(hit)
