@@ -27,7 +27,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["atomic_folder", "atomic_path", "remove_stale_temporaries", "write_atomic"]
+__all__ = ["atomic_folder", "atomic_path", "process_exists", "remove_stale_temporaries", "write_atomic"]
 
 _TEMPORARY = re.compile(r"\..*\.conegen-(?P<pid>[0-9]+)-[0-9a-f]{16}\.tmp(\.[^.]*)?")
 _CREATE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
@@ -80,13 +80,16 @@ def _release(temporary: Path) -> None:
                 signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-def _process_exists(pid: int) -> bool:
+def process_exists(pid: int) -> bool:
+    """Whether a process of id ``pid`` exists (another user's too)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:  # another user's process
         return True
+    except (OverflowError, ValueError):  # not a pid at all
+        return False
     return True
 
 
@@ -104,7 +107,7 @@ def remove_stale_temporaries(folder: str | Path) -> list[Path]:
             continue
         path = folder / entry.name
         pid = int(match["pid"])
-        if path in _live or (pid != os.getpid() and _process_exists(pid)):
+        if path in _live or (pid != os.getpid() and process_exists(pid)):
             continue
         try:
             info = entry.stat(follow_symlinks=False)

@@ -45,6 +45,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..files import process_exists
 from ..generated import kernels as numpy_kernels
 from .coefficients import load_tables
 
@@ -343,17 +344,7 @@ def _remove_stale(cache: Path) -> None:
                 old = now - item.stat(follow_symlinks=False).st_mtime > STALE_AGE
             except FileNotFoundError:
                 continue
-            if old or not _alive(int(match.group(1))):
+            if old or not process_exists(int(match.group(1))):
                 shutil.rmtree(item.path, ignore_errors=True)
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # another user's process
-        return True
-    except (OverflowError, ValueError):  # not a pid at all
-        return False
-    return True
