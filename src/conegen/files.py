@@ -33,8 +33,9 @@ _TEMPORARY = re.compile(r"\..*\.conegen-(?P<pid>[0-9]+)-[0-9a-f]{16}\.tmp(\.[^.]
 _CREATE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
 _ATTEMPTS = 100
 
-#: The temporaries this process holds (removed by the SIGTERM handler).
-_live: set[Path] = set()
+#: The temporaries this process holds, by name (unique: pid and random part), as absolute paths
+#: (removed by the SIGTERM handler).
+_live: dict[str, Path] = {}
 _handler_lock = threading.Lock()
 
 
@@ -56,7 +57,7 @@ def _remove(path: Path) -> None:
 
 def _on_sigterm(signum, frame) -> None:
     """Remove the open temporaries, then die of the signal as without this handler."""
-    for temporary in list(_live):
+    for temporary in list(_live.values()):
         _remove(temporary)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     os.kill(os.getpid(), signal.SIGTERM)
@@ -64,7 +65,7 @@ def _on_sigterm(signum, frame) -> None:
 
 def _hold(temporary: Path) -> None:
     """Register an open temporary; in the main thread, with SIGTERM at its default, install the handler."""
-    _live.add(temporary)
+    _live[temporary.name] = temporary.absolute()
     if threading.current_thread() is threading.main_thread():
         with _handler_lock:
             if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
@@ -73,7 +74,7 @@ def _hold(temporary: Path) -> None:
 
 def _release(temporary: Path) -> None:
     """Forget a temporary (renamed or removed); the last one in the main thread restores SIGTERM."""
-    _live.discard(temporary)
+    _live.pop(temporary.name, None)
     if not _live and threading.current_thread() is threading.main_thread():
         with _handler_lock:
             if signal.getsignal(signal.SIGTERM) is _on_sigterm:
@@ -107,7 +108,7 @@ def remove_stale_temporaries(folder: str | Path) -> list[Path]:
             continue
         path = folder / entry.name
         pid = int(match["pid"])
-        if path in _live or (pid != os.getpid() and process_exists(pid)):
+        if entry.name in _live or (pid != os.getpid() and process_exists(pid)):
             continue
         try:
             info = entry.stat(follow_symlinks=False)

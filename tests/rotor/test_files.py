@@ -162,6 +162,19 @@ def test_after_sigkill_the_next_write_removes_the_stale_temporary(tmp_path):
         alive.wait(timeout=30)
 
 
+def test_a_stale_temporary_of_this_pid_goes_an_open_one_stays(tmp_path, monkeypatch):
+    """A temporary named with this process's pid that it does not hold is a previous process's (pids
+    repeat, e.g. in containers): removed. One this process holds stays, however its path is spelled."""
+    stale = tmp_path / f".old.conegen-{os.getpid()}-{'a' * 16}.tmp.json"
+    stale.write_text("left by a killed process of the same pid")
+    monkeypatch.chdir(tmp_path)
+    with files.atomic_path("relative.json") as tmp:
+        tmp.write_text("open")
+        files.write_atomic(tmp_path / "absolute.json", "x")
+        assert not stale.exists() and (tmp_path / tmp).read_text() == "open"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["absolute.json", "relative.json"]
+
+
 def test_sigterm_handler_only_while_a_temporary_is_open(tmp_path):
     """The handler is installed for the write and the default restored after; a handler of the
     program's own is left alone (and a temporary then is removed by the exception it raises)."""
