@@ -140,13 +140,14 @@ def _reraise_named(error: OSError, temporary: Path, path: Path):
     raise renamed from error
 
 
-def _create_file(path: Path) -> tuple[Path, int]:
-    """A new temporary file beside ``path`` and its descriptor: exclusive, never through a symlink."""
+def _create(path: Path, make) -> tuple[Path, int | None]:
+    """A new temporary beside ``path``, made by ``make(temporary)`` (which must fail on an existing
+    name, a symlink included: another name is drawn), and what ``make`` returned."""
     for _ in range(_ATTEMPTS):
         temporary = _temporary_name(path)
         _hold(temporary)
         try:
-            return temporary, os.open(temporary, _CREATE, 0o666)
+            return temporary, make(temporary)
         except FileExistsError:
             _release(temporary)
         except OSError as error:
@@ -172,7 +173,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_temporaries(path.parent)
-    temporary, descriptor = _create_file(path)
+    temporary, descriptor = _create(path, lambda name: os.open(name, _CREATE, 0o666))
     try:
         mode = _existing_mode(path)
         if mode is not None:  # private from the start if the target is; writable by its owner while filled
@@ -226,28 +227,31 @@ def _swap_in(temporary: Path, path: Path, held: list[Path]) -> None:
     """Put the folder ``temporary`` at ``path`` in one rename; the folders then holding the previous
     set (``temporary`` itself after an exchange) are in ``held``, for the caller to remove."""
     aside = None
-    for _ in range(_ATTEMPTS):
-        try:
-            os.rename(temporary, path)  # path absent, or an empty folder
-            return
-        except OSError as error:
-            if error.errno not in (errno.ENOTEMPTY, errno.EEXIST):
-                if aside is not None and not path.exists():  # the previous set back in place
-                    os.rename(aside, path)
-                raise
-        try:
-            if _exchange(temporary, path):
+    try:
+        for _ in range(_ATTEMPTS):
+            try:
+                os.rename(temporary, path)  # path absent, or an empty folder
                 return
-        except FileNotFoundError:  # a concurrent writer moved it: try again
-            continue
-        aside = _temporary_name(path)  # no exchange on this system: the previous set aside, then the rename
-        _hold(aside)
-        held.append(aside)
-        try:
-            os.rename(path, aside)
-        except FileNotFoundError:
-            aside = None
-    raise OSError(errno.EBUSY, "the folder kept changing (concurrent writers)", str(path))
+            except OSError as error:
+                if error.errno not in (errno.ENOTEMPTY, errno.EEXIST):
+                    raise
+            try:
+                if _exchange(temporary, path):
+                    return
+            except FileNotFoundError:  # a concurrent writer moved it: try again
+                continue
+            aside = _temporary_name(path)  # no exchange on this system: the previous set aside, then the rename
+            _hold(aside)
+            held.append(aside)
+            try:
+                os.rename(path, aside)
+            except FileNotFoundError:
+                aside = None
+        raise OSError(errno.EBUSY, "the folder kept changing (concurrent writers)", str(path))
+    except BaseException:
+        if aside is not None and not path.exists():  # the previous set back in place
+            os.rename(aside, path)
+        raise
 
 
 @contextmanager
@@ -261,16 +265,7 @@ def atomic_folder(path: str | Path) -> Iterator[Path]:
         path = path.resolve()
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_temporaries(path.parent)
-    for _ in range(_ATTEMPTS):
-        temporary = _temporary_name(path)
-        _hold(temporary)
-        try:
-            os.mkdir(temporary, 0o777)
-            break
-        except FileExistsError:
-            _release(temporary)
-    else:
-        raise FileExistsError(errno.EEXIST, f"no free temporary name after {_ATTEMPTS} attempts", str(path))
+    temporary, _ = _create(path, lambda name: os.mkdir(name, 0o777))
     held = [temporary]
     try:
         yield temporary

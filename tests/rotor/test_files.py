@@ -248,3 +248,41 @@ def test_write_errors_name_the_users_path(tmp_path):
     assert error.value.errno == errno.ENOSPC and error.value.filename == str(full)
     assert ".tmp" not in str(error.value)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.json"]
+
+
+# --------------------------------------------------------------------------- folders
+
+def test_atomic_folder_replaces_a_set_whole(tmp_path):
+    out = tmp_path / "set"
+    for version in ("first", "second"):
+        with files.atomic_folder(out) as folder:
+            assert folder.parent == tmp_path and not list(folder.iterdir())
+            (folder / "a").write_text(version)
+            (folder / version).write_text("")
+        assert sorted(p.name for p in out.iterdir()) == sorted(["a", version]) and (out / "a").read_text() == version
+    assert [p.name for p in tmp_path.iterdir()] == ["set"]
+
+
+def test_atomic_folder_without_an_exchange_rename(tmp_path, monkeypatch):
+    """Where the system cannot swap two folders in one step, the previous set is moved aside, the
+    new one renamed in, the previous removed; a failing rename puts the previous set back."""
+    monkeypatch.setattr(files, "_exchange", lambda first, second: False)
+    out = tmp_path / "set"
+    for version in ("first", "second"):
+        with files.atomic_folder(out) as folder:
+            (folder / "a").write_text(version)
+    assert (out / "a").read_text() == "second" and [p.name for p in tmp_path.iterdir()] == ["set"]
+    rename, failed = os.rename, []
+
+    def failing_rename_in(source, target):  # the new set's rename, once the previous one is aside
+        if Path(target) == out and not out.exists() and not failed:
+            failed.append(source)
+            raise OSError(errno.EIO, "Input/output error", str(source))
+        rename(source, target)
+
+    monkeypatch.setattr(os, "rename", failing_rename_in)
+    with pytest.raises(OSError, match="Input/output error") as error:
+        with files.atomic_folder(out) as folder:
+            (folder / "a").write_text("third")
+    assert Path(failed[0]).name.startswith(".set.conegen-") and ".tmp" not in str(error.value)
+    assert (out / "a").read_text() == "second" and [p.name for p in tmp_path.iterdir()] == ["set"]
