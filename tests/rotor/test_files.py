@@ -1,4 +1,5 @@
-"""conegen.files: atomic output, and the writers that use it (export, plots; the CLI and the report through write_atomic)."""
+"""conegen.files: atomic output (real signals, modes, symlinks, stale temporaries, folders), and the
+writers that use it (export, plots; the CLI and the report through write_atomic)."""
 
 from __future__ import annotations
 
@@ -154,8 +155,8 @@ def test_after_sigkill_the_next_write_removes_the_stale_temporary(tmp_path):
     alive = start_writer(SLOW_WRITER, str(tmp_path / "other.json"))
     try:
         (live,) = set(hidden(tmp_path)) - {stale, ".notes.tmp"}
-        subprocess.run([sys.executable, "-c", "import sys; from conegen import files; files.write_atomic(sys.argv[1], 'x')",
-                        str(target)], check=True)
+        second_run = "import sys; from conegen import files; files.write_atomic(sys.argv[1], 'x')"
+        subprocess.run([sys.executable, "-c", second_run, str(target)], check=True)
         assert hidden(tmp_path) == sorted([live, ".notes.tmp"]) and target.read_text() == "x"
     finally:
         alive.kill()
