@@ -10,7 +10,15 @@ response, static deflection), ``stability``.
 from .campbell import campbell
 from .forced import static_deflection, unbalance_response
 from .modal import modes
-from .results import Campbell, CriticalSpeed, ModalResult, Mode, Response, Stability, Static
+from .results import (
+           Campbell,
+           CriticalSpeed,
+           ModalResult,
+           Mode,
+           Response,
+           Stability,
+           Static,
+)
 from .roots import mac
 from .stability import stability
 from .tolerances import ARPACK_TOL, DENSE_LIMIT, OVERDAMPED_RATIO

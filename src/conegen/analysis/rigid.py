@@ -50,11 +50,37 @@ def free_motions(system: RotorSystem, speed: float) -> tuple[np.ndarray, tuple[s
         return np.zeros((system.free.size, 0)), ()
     admissible, _ = np.linalg.qr(admissible)
     Kb, _ = system.bearing_matrices(speed)
-    restraint = admissible.T @ ((system.KA + Kb) @ admissible)
+    stiffness = system.KA + Kb
+    scale = _scale(stiffness, admissible)  # divided out: a bearing of 1e300 N/m squared overflows
+    restraint = admissible.T @ ((stiffness / scale if scale > 0 else stiffness) @ admissible)
     values, vectors = np.linalg.eigh((restraint + restraint.T) / 2)
-    null = np.abs(values) <= RIGID_TOL * _scale(system.KA + Kb, admissible)
-    free = (admissible @ vectors[:, null])[system.free]
-    return free, tuple(describe(R[system.free], column) for column in free.T)
+    null = np.abs(values) <= RIGID_TOL
+    free = canonical(R, admissible @ vectors[:, null])
+    return free[system.free], tuple(describe(R[system.free], column) for column in free[system.free].T)
+
+
+def canonical(R: np.ndarray, span: np.ndarray) -> np.ndarray:
+    """A basis of ``span`` (columns, rigid motions) in reduced row-echelon form of its coefficients
+    on ``R`` (so that a free translation reads as one, not as a mixture of the null space's
+    arbitrary basis), each column of unit norm."""
+    if span.shape[1] == 0:
+        return span
+    coefficients = np.linalg.lstsq(R, span, rcond=None)[0].T  # one row per basis motion
+    rows, lead = coefficients.copy(), 0
+    for r in range(rows.shape[0]):
+        while lead < rows.shape[1] and np.max(np.abs(rows[r:, lead])) <= 1e-9 * np.max(np.abs(rows)):
+            lead += 1
+        if lead == rows.shape[1]:
+            break
+        pivot = r + int(np.argmax(np.abs(rows[r:, lead])))
+        rows[[r, pivot]] = rows[[pivot, r]]
+        rows[r] /= rows[r, lead]
+        others = np.arange(rows.shape[0]) != r
+        rows[others] -= np.outer(rows[others, lead], rows[r])
+        lead += 1
+    rows[np.abs(rows) <= 1e-12] = 0.0
+    out = R @ rows.T
+    return out / np.linalg.norm(out, axis=0)
 
 
 def describe(R: np.ndarray, motion: np.ndarray) -> str:
@@ -82,10 +108,13 @@ def zero_root_count(system: RotorSystem, speed: float, free: np.ndarray) -> int:
         return 0
     _, Cb = system.bearing_matrices(speed)
     damping = system.reduce(Cb - speed * system.G)
-    singular = np.linalg.svd(free.T @ (damping @ free), compute_uv=False)
-    return 2 * free.shape[1] - int(np.sum(singular > RIGID_TOL * _scale(damping, free)))
+    scale = _scale(damping, free)
+    if scale == 0:
+        return 2 * free.shape[1]
+    singular = np.linalg.svd(free.T @ ((damping / scale) @ free), compute_uv=False)
+    return 2 * free.shape[1] - int(np.sum(singular > RIGID_TOL))
 
 
 def _scale(matrix, basis: np.ndarray) -> float:
     """The size |A| |x| of a matrix on unit vectors of a basis (what its round-off is relative to)."""
-    return float(np.max(np.linalg.norm(abs(matrix) @ np.abs(basis), axis=0), initial=0.0))
+    return float(np.max(abs(matrix) @ np.abs(basis), initial=0.0))  # max, not a norm: no squares to overflow

@@ -11,13 +11,33 @@ import scipy.linalg as sla
 
 from ..rotor.pencil import Pencil
 from ..rotor.system import RotorSystem
-from .eigen import dense_eigvals, is_underdamped, lowest_roots, null_vectors, refine_steps
+from .eigen import (
+    dense_eigvals,
+    is_underdamped,
+    lowest_roots,
+    null_vectors,
+    refine_steps,
+)
 from .modal import modes
 from .results import Mode
 from .rigid import free_motions, zero_root_count
 from .roots import assignment, mac, mac_matrix
-from .shapes import make_mode, make_modes, quarter_turn_free, residual, residuals, split_pairs
-from .tolerances import CONTINUATION_MARGIN, CONTINUATION_STEP, CONTINUATION_TOL, DENSE_LIMIT, FOLLOW_STEPS, FOLLOW_TOL
+from .shapes import (
+    make_mode,
+    make_modes,
+    quarter_turn_free,
+    residual,
+    residuals,
+    split_pairs,
+)
+from .tolerances import (
+    CONTINUATION_MARGIN,
+    CONTINUATION_STEP,
+    CONTINUATION_TOL,
+    DENSE_LIMIT,
+    FOLLOW_STEPS,
+    FOLLOW_TOL,
+)
 
 
 @dataclass(frozen=True)
