@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .analysis.results import Campbell, Mode, Response, Stability
+from .analysis.tolerances import STABILITY_TOL
 from .files import atomic_path
 from .rotor.system import RotorSystem
 from .units import RPM
@@ -32,6 +33,10 @@ _WHIRL_STYLE = {"forward": dict(color="tab:red", marker="^", label="forward"),
 
 _TRACK_LABEL_GAP = 0.022
 """Least spacing of the track names, a fraction of the frequency axis (~8 pt on the figure)."""
+
+_PHASE_FLOOR = 1e-12
+"""Amplitude, relative to the largest of its curve, at or below which a phase is not drawn: the phase
+of a zero response (no unbalance force at 0 rpm) is undefined, and of round-off, noise."""
 
 
 class PlotUnavailable(RuntimeError):
@@ -134,8 +139,9 @@ def plot_mode_shape(system: RotorSystem, mode: Mode, path) -> Path:
     theta = np.linspace(0.0, 2 * np.pi, 61)
     orbit_v = np.real(v[:, None] * np.exp(1j * theta))
     orbit_w = np.real(w[:, None] * np.exp(1j * theta))
-    space = figure.add_subplot(1, 2, 1, projection="3d")
-    space.set_box_aspect(None, zoom=0.85)  # the tick labels inside the panel, clear of the 2-D views
+    left, right = figure.subfigures(1, 2, width_ratios=(1.15, 1.0), wspace=0.02)  # the 3-D labels clear of the 2-D
+    space = left.add_subplot(projection="3d")
+    space.set_box_aspect(None, zoom=0.8)  # the tick labels inside its own panel
     for i in range(x.size):
         space.plot(np.full(theta.size, x[i]), orbit_v[i], orbit_w[i], color="tab:blue", lw=0.8)
     space.plot(x, orbit_v[:, 0], orbit_w[:, 0], color="tab:red", lw=1.5, label="t = 0")
@@ -143,9 +149,8 @@ def plot_mode_shape(system: RotorSystem, mode: Mode, path) -> Path:
     space.set_xlabel("x (m)", labelpad=8)
     space.set_ylabel("v", labelpad=10)
     space.set_zlabel("w", labelpad=10)
-    space.legend(fontsize=8)
-    for row, (name, values) in enumerate((("v", v), ("w", w))):
-        axes = figure.add_subplot(2, 2, 2 * (row + 1))
+    space.legend(fontsize=8, loc="upper left")
+    for row, (axes, (name, values)) in enumerate(zip(right.subplots(2, 1, sharex=True), (("v", v), ("w", w)))):
         axes.plot(x, np.real(values), "-o", ms=3, label=f"Re {name}")
         axes.plot(x, np.imag(values), "--", label=f"Im {name}")
         axes.plot(x, np.abs(values), ":", color="k", label=f"|{name}|")
@@ -159,8 +164,17 @@ def plot_mode_shape(system: RotorSystem, mode: Mode, path) -> Path:
     return save_png(figure, path)
 
 
+def _phase_curve(rpm: np.ndarray, phase: np.ndarray, amplitude: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The phase curve to draw: NaN (a gap) where the amplitude is zero (``_PHASE_FLOOR``: no phase
+    there), and a gap at each wrap between +180 and -180 degrees (no vertical line across the axes)."""
+    phase = np.where(amplitude > _PHASE_FLOOR * np.max(amplitude, initial=0.0), phase, np.nan)
+    wraps = np.flatnonzero(np.abs(np.diff(phase)) > 180.0) + 1
+    return np.insert(rpm.astype(float), wraps, np.nan), np.insert(phase, wraps, np.nan)
+
+
 def plot_unbalance_response(response: Response, path) -> Path:
-    """Bode plots of ``analysis.unbalance_response``: amplitude (log) and phase per node, v and w."""
+    """Bode plots of ``analysis.unbalance_response``: amplitude (log) and phase per node, v and w; the
+    phase only where the response is not zero (at 0 rpm it is undefined)."""
     figure = new_figure(figsize=(8, 7), layout="constrained")
     rpm = np.asarray(response.speeds, dtype=float) / RPM
     amplitude_axes = figure.add_subplot(2, 1, 1)
@@ -174,10 +188,10 @@ def plot_unbalance_response(response: Response, path) -> Path:
         amplitude_axes.plot(rpm, v_amp[:, j], "-", color=c, label=f"node {node} v")
         amplitude_axes.plot(rpm, w_amp[:, j], "--", color=c, label=f"node {node} w")
         amplitude_axes.plot(rpm, major[:, j], ":", color=c, lw=2, label=f"node {node} major axis")
-        phase_axes.plot(rpm, v_phase[:, j], "-", color=c)
-        phase_axes.plot(rpm, w_phase[:, j], "--", color=c)
+        phase_axes.plot(*_phase_curve(rpm, v_phase[:, j], v_amp[:, j]), "-", color=c)
+        phase_axes.plot(*_phase_curve(rpm, w_phase[:, j], w_amp[:, j]), "--", color=c)
     if np.any(np.concatenate([v_amp.ravel(), w_amp.ravel()]) > 0):
-        amplitude_axes.set_yscale("log")
+        amplitude_axes.set_yscale("log", nonpositive="mask")  # a zero amplitude (0 rpm) is not drawn
     amplitude_axes.set_ylabel("amplitude (m)")
     amplitude_axes.set_title("unbalance response")
     amplitude_axes.grid(True, which="both", alpha=0.3)
@@ -190,28 +204,41 @@ def plot_unbalance_response(response: Response, path) -> Path:
     return save_png(figure, path)
 
 
+def _outside_noise_floor(log_dec) -> np.ndarray:
+    """Log decrements with those inside the solver's noise floor (|log dec| <= STABILITY_TOL) set to zero."""
+    values = np.array(log_dec, dtype=float)
+    values[np.abs(values) <= STABILITY_TOL] = 0.0
+    return values
+
+
 def plot_stability(result: Campbell | Stability, path, speeds_rad_s=None) -> Path:
     """Logarithmic decrements against speed, with the onset of instability: of a ``Campbell``
-    (every track, by whirl; the onset the first sample with a negative one), or of a
+    (every track, by whirl; the onset the first sample with one below -STABILITY_TOL), or of a
     ``Stability`` (its least log decrement per sampled speed; a Stability does not carry its
-    speeds: pass the sweep's ``speeds_rad_s``)."""
+    speeds: pass the sweep's ``speeds_rad_s``). Values inside the solver's noise floor,
+    |log dec| <= STABILITY_TOL, are drawn as zero, and the floor is marked."""
     if isinstance(result, Campbell):
         speeds, onset = result.speeds, None
-        unstable = np.flatnonzero(np.nanmin(result.log_dec, axis=1) < 0)
+        log_dec = _outside_noise_floor(result.log_dec)
+        unstable = np.flatnonzero(np.nanmin(log_dec, axis=1) < 0)
         if unstable.size:
             onset = speeds[unstable[0]]
     elif speeds_rad_s is None:
         raise ValueError("plot_stability: the speeds of the sweep are needed (speeds_rad_s)")
     else:
-        speeds, onset = speeds_rad_s, result.onset_speed
+        speeds, onset, log_dec = speeds_rad_s, result.onset_speed, _outside_noise_floor(result.log_dec)
     rpm = np.asarray(speeds, dtype=float) / RPM
     figure = new_figure(figsize=(8, 5), layout="constrained")
     axes = figure.add_subplot()
     if isinstance(result, Campbell):
-        _whirl_scatter(axes, rpm, result.log_dec, result.whirl)
+        _whirl_scatter(axes, rpm, log_dec, result.whirl)
     else:
-        axes.plot(rpm, result.log_dec, "-o", ms=3, label="least stable mode")
+        axes.plot(rpm, log_dec, "-o", ms=3, label="least stable mode")
     axes.axhline(0.0, color="k", lw=1.0)
+    limits = axes.get_ylim()  # of the data: the band (far thinner than a line on most plots) does not set them
+    axes.axhspan(-STABILITY_TOL, STABILITY_TOL, color="0.6", alpha=0.5, lw=0.6, ec="0.6",
+                 label=f"solver noise floor: |log dec| <= {STABILITY_TOL:g}, drawn as 0")
+    axes.set_ylim(limits)
     if onset is not None:
         axes.axvline(onset / RPM, color="tab:red", ls="--", label=f"onset {onset / RPM:.0f} rpm")
     axes.set_xlabel("speed (rev/min)")

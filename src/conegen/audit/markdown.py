@@ -11,6 +11,11 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
+def _prose(text: str) -> str:
+    """Free text (notes, quoting OCR fragments such as '+*') with Markdown's emphasis marks escaped."""
+    return text.replace("\\", "\\\\").replace("*", "\\*")
+
+
 def _status_table(report: AuditReport) -> list[str]:
     """Lines by status (rows) and group (columns), with totals."""
     by_group = report.summary_by_group
@@ -36,8 +41,8 @@ def _corrections_sentence(report: AuditReport) -> str:
 
 
 def _misprint_items(report: AuditReport) -> list[str]:
-    return [f"- {m.argument.member} of the {m.listing} listing (line {m.line}): printed {m.argument.printed}, "
-            f"derived {m.argument.derived}; the {m.argument.argument} rule holds for the derived value only."
+    return [f"- {m.argument.member} of the {m.listing} listing (line {m.line}): printed `{m.argument.printed}`, "
+            f"derived `{m.argument.derived}`; the {m.argument.argument} rule holds for the derived value only."
             for m in report.misprints]
 
 
@@ -65,7 +70,7 @@ def _prefactor_reading_items(layouts: LayoutScores) -> list[str]:
             ties = f" and {r.plain_tied - 1} other layouts" if r.plain_tied > 1 else ""
             out.append(
                 f"- {label} of the illegible line {item.line}: `{r.reading}` ({ratio}"
-                f"{r.note}). Read as 2 [N][{name}] the {name} listing matches {r.as_two_n_m} of "
+                f"{_prose(r.note)}). Read as 2 [N][{name}] the {name} listing matches {r.as_two_n_m} of "
                 f"{r.members} members, as [N][{name}] {r.as_n_m}, as a plain [{name}] at best "
                 f"{r.plain_best} (`{r.plain_best_layout}`{ties}).")
     return out
@@ -86,18 +91,19 @@ def audit_summary_markdown(report: AuditReport) -> str:
 
 
 def _reasons(entry) -> list[str]:
-    reasons = [f"illegible: {entry.illegible}"] if entry.illegible is not None else []
+    """The reasons of a line's verdict: formulas and printed text as code spans, notes escaped."""
+    reasons = [f"illegible: {_prose(entry.illegible)}"] if entry.illegible is not None else []
     for c in entry.corrections:
         if isinstance(c, SystematicCorrection):
-            reasons.append(f"systematic: {c.transform}")
+            reasons.append(f"systematic: {_prose(c.transform)}")
         elif isinstance(c, MisprintArgument):
-            reasons.append(f"misprint of {c.member} by {c.argument}: derived {c.derived} "
-                           f"satisfies it, printed {c.printed} does not. {c.note}")
+            reasons.append(f"misprint of {c.member} by {c.argument}: derived `{c.derived}` "
+                           f"satisfies it, printed `{c.printed}` does not. {_prose(c.note)}")
         elif isinstance(c, TextualCorrection):
             fill = "fill-in from the derivation, " if entry.status == "illegible" else ""
-            reasons.append(f"{fill}{c.kind}: '{c.from_text}' -> '{c.to_text}' ({c.note})")
+            reasons.append(f"{fill}{c.kind}: `{c.from_text}` -> `{c.to_text}` ({_prose(c.note)})")
     if entry.problem is not None:
-        reasons.append("PROBLEM: " + entry.problem)
+        reasons.append("PROBLEM: " + _prose(entry.problem))
     return reasons
 
 
@@ -106,7 +112,7 @@ def audit_markdown(report: AuditReport) -> str:
     out = ["# Audit of the printed appendix", "", *_status_table(report), "",
            _corrections_sentence(report), ""]
     for listing in report.listings:
-        out += [f"**Listing {listing.matrix}: {listing.transform}.** " + " ".join(listing.note.split()), ""]
+        out += [f"**Listing {listing.matrix}: {listing.transform}.** " + _prose(" ".join(listing.note.split())), ""]
     layouts = report.layouts
     if layouts is not None:
         out += ["## DOF layout", "",
@@ -126,7 +132,7 @@ def audit_markdown(report: AuditReport) -> str:
     out += ["", "## Not audited", ""]
     for item in report.not_audited:
         printed = " / ".join(item.printed.splitlines())
-        out.append(f"- {item.id}: `{printed}`: {' '.join(item.note.split())}")
+        out.append(f"- {item.id}: `{printed}`: {_prose(' '.join(item.note.split()))}")
     out += ["", "## Derived entries the printed text never shows", ""]
     tables = load_tables()
     for item in report.unprinted:

@@ -35,6 +35,8 @@ from . import chimney, elasticity, stepped
 #: Lengths (m) of the cones of Examples 2 and 3 (the paper does not give its length).
 STEPPED_LENGTHS = stepped.LENGTHS
 ELASTICITY_LENGTHS = (stepped.DEFAULT_LENGTH, 0.05)
+#: Lengths (m) at which the 0-degree cone (the tube) of Example 3 is also solved: how its deviation varies with L.
+TUBE_LENGTHS = (0.025, 0.05, 0.1, 0.2, 0.4)
 FIGURES = {"chimney": "table1_convergence.png", "fig8": "fig8_elasticity.png",
            "fig8_convergence": "fig8_mesh_convergence.png", "lengths": "figs5-10_lengths.png"}
 #: Progress lines: the audit, the three examples, writing.
@@ -79,13 +81,14 @@ def _json_ready(value):
 @dataclass(frozen=True)
 class Results:
     """What the report shows: the audit, Example 1, Example 2 at every length and at the default one,
-    Example 3 at each of ``ELASTICITY_LENGTHS``."""
+    Example 3 at each of ``ELASTICITY_LENGTHS`` and its 0-degree cone at each of ``TUBE_LENGTHS``."""
 
     audit: AuditReport
     chimney: chimney.ChimneyStudy
     stepped: tuple[stepped.SteppedResult, ...]
     stepped_default: stepped.SteppedResult
     elasticity: tuple[elasticity.ElasticityComparison, ...]
+    tubes: tuple[elasticity.ElasticityComparison, ...]
 
 
 def run(out: Path, *, cache: Path, recompute: bool = False, progress: Progress | None = None,
@@ -105,13 +108,16 @@ def run(out: Path, *, cache: Path, recompute: bool = False, progress: Progress |
     stepped.plot_figures(default, out)
     stepped.plot_lengths(stepped_results, out / FIGURES["lengths"])
     progress.stage("Example 3: one beam element vs 3D elasticity (scikit-fem), "
-                   f"L = {', '.join(f'{L:g}' for L in ELASTICITY_LENGTHS)} m")
-    elastic = tuple(elasticity.study(length, cache=cache / "elasticity", recompute=recompute, progress=progress.note,
-                                     **(elasticity_options or {})) for length in ELASTICITY_LENGTHS)
+                   f"L = {', '.join(f'{L:g}' for L in ELASTICITY_LENGTHS)} m; the tube also at "
+                   f"{', '.join(f'{L:g}' for L in TUBE_LENGTHS if L not in ELASTICITY_LENGTHS)} m")
+    options = {"cache": cache / "elasticity", "progress": progress.note, **(elasticity_options or {})}
+    elastic = tuple(elasticity.study(length, recompute=recompute, **options) for length in ELASTICITY_LENGTHS)
+    tubes = tuple(elasticity.study(length, (0.0,), recompute=recompute and length not in ELASTICITY_LENGTHS,
+                                   **options) for length in TUBE_LENGTHS)
     elasticity.figure(elastic[0], out / FIGURES["fig8"])
     elasticity.convergence_figure(elastic[0], out / FIGURES["fig8_convergence"])
     return Results(audit=audit, chimney=chimney_study, stepped=stepped_results, stepped_default=default,
-                   elasticity=elastic)
+                   elasticity=elastic, tubes=tubes)
 
 
 def results_json(results: Results) -> dict:
@@ -127,7 +133,7 @@ def results_json(results: Results) -> dict:
         "generated": generated,
         "chimney": results.chimney.to_json(),
         "stepped_cylinders": stepped_default,
-        "elasticity": {**elastic[0], "lengths": elastic},
+        "elasticity": {**elastic[0], "lengths": elastic, "tubes": [r.to_json() for r in results.tubes]},
         "audit": results.audit.counts_dict(),
     })
 
@@ -179,7 +185,7 @@ def _chimney_section(study: chimney.ChimneyStudy, image: Callable[[str], str]) -
            f"collocation (`conegen.paper.spectral`, {study.reference_points} intervals; doubling them "
            f"changes no frequency by more than {study.reference_change:.1e} relative). It reproduces the "
            "uniform Timoshenko cantilever's frequency equation and the Bessel-function solution of a "
-           "tapered Euler-Bernoulli cantilever to ~1e-12 (tests/paper/test_paper_chimney.py).", "",
+           "tapered Euler-Bernoulli cantilever (tests/paper/test_paper_chimney.py).", "",
            "### Table 1 (substitute chimney), nodal shear coordinates (the default)", "",
            chimney.table_markdown(study, "nodal"), "",
            "### Table 1 (substitute chimney), condensed shear (Nelson's 8 DOFs, as ROSS)", "",
@@ -199,19 +205,44 @@ def _chimney_section(study: chimney.ChimneyStudy, image: Callable[[str], str]) -
               f"(condensed: mode 10 {_relative(condensed[at[5], -1])}, {_relative(condensed[at[10], -1])}, "
               f"{_relative(condensed[at[20], -1])}). " if len(at) == 3 else "")
            + "The paper's Table 1 compares two element formulations on the same meshes (that of [6], with "
-           "linear area and inertia, and its own), not either with the continuum: five condensed elements "
-           "have ten DOFs per bending plane, so the tenth mode is the highest such a mesh holds, far from "
+           "linear area and inertia, and its own), not either with the continuum: "
+           f"{elements[0]} condensed elements have {2 * elements[0]} DOFs per bending plane, so mode "
+           f"{2 * elements[0]} is the highest such a mesh holds, far from "
            "converged for any beam. Its \"quite good\" is agreement between formulations; ours is the "
            "distance to the continuum, which only the finer meshes make small.", ""]
     return out
 
 
+def _stepped_conclusions(results: tuple, default) -> str:
+    """The conclusions of Example 2, each number computed from the results (as results.json holds them)."""
+    angles, last = list(default.angles_deg), len(default.subelements) - 1
+    zero = angles.index(0.0)
+    zero_dev = max(float(np.max(np.abs(default.ratio(t)[zero] - 1))) for t in stepped.TERMS)
+    n = list(default.subelements)
+    half, tapered = n.index(n[-1] // 2), [a for a, angle in enumerate(angles) if angle > 0]
+    errors = np.array([np.abs(default.exact_ratio(t)[tapered] - 1) for t in stepped.TERMS[:3]])
+    orders = np.log(errors[..., half] / errors[..., last]) / np.log(n[last] / n[half])
+    worst = np.unravel_index(np.argmax(errors[..., last]), errors.shape[:2])
+    growth = [float(r.cone_over_exact("K22")[-1]) for r in results]
+    grows = ("grows with L (the last column: " + ", ".join(f"{g:.3f}" for g in growth) + ")"
+             if all(b > a for a, b in zip(growth, growth[1:])) else "depends on L (the last column)")
+    return (f"At 0 degrees the conical element is the cylinder (the paper's remark): every ratio, for every n, is 1 "
+            f"to {zero_dev:.1e} (L = {default.length_m:g} m). For a tapered cone the stepped cylinders converge, as n "
+            "grows, to the exact tapered beam (the unit-load flexibility by quadrature): at L = "
+            f"{default.length_m:g} m their error at n = {n[last]} is at most {errors[worst][last]:.1e} "
+            f"({stepped.TERMS[worst[0]]}, {angles[tapered[worst[1]]]:g} deg), and from n = {n[half]} to {n[last]} "
+            f"it falls at an observed order of {orders.min():.2f} to {orders.max():.2f} (median "
+            f"{np.median(orders):.2f}, over the K terms and the tapered angles). So Ksc/Kc tends to Kexact/Kc, which "
+            "is 1 only where one cubic conical element is itself exact. How far from 1 it ends depends on the growth "
+            "of the radius along the element, L tan(alpha) / a0: one conical element over the exact beam, K22 at "
+            f"{angles[-1]:g} deg, {grows}. The paper's figures, at a length we do not know, cannot be matched number "
+            "by number; the 0-degree cone equals its cylinders at every length, and the stepped representation needs "
+            "many subelements where the conical element captures the taper in one.")
+
+
 def _stepped_section(results: tuple, default, image: Callable[[str], str]) -> list[str]:
     angles = list(default.angles_deg)
     last = len(default.subelements) - 1
-    zero = angles.index(0.0) if 0.0 in angles else None
-    zero_dev = (max(float(np.max(np.abs(default.ratio(t)[zero] - 1))) for t in stepped.TERMS)
-                if zero is not None else float("nan"))
     out = ["## Example 2: stepped cylinders versus one cone (Table 2, Figs 5-7, 9, 10)", "",
            f"**What the paper reports.** \"{SEED['example2']}\" The rest of the discussion is on a "
            "page the OCR lacks.", "",
@@ -248,22 +279,11 @@ def _stepped_section(results: tuple, default, image: Callable[[str], str]) -> li
         rows.append(f"| {r.length_m:g} | " + " | ".join(cells) + f" | {r.cone_over_exact('K22')[-1]:.3f} |")
     out += ["### How the conclusions depend on the length", "",
             f"![Figs 5-7, 9, 10 at every length]({image(FIGURES['lengths'])})", "", *rows, "",
-            "**Where we agree and differ, and why.** "
-            f"At 0 degrees the conical element is the cylinder (the paper's remark): every ratio is 1 to "
-            f"{zero_dev:.1e}. For a tapered cone the stepped cylinders converge, as n grows, to the exact "
-            "tapered beam (the unit-load flexibility by quadrature; order n^-2 for the midpoint rule), and so "
-            "Ksc/Kc tends to Kexact/Kc, which is 1 only where one cubic conical element is itself exact: at "
-            "small taper or short length. How far from 1 it ends depends on L tan(alpha) / a0, the growth of "
-            "the radius along the element: the one conical element is a Ritz upper bound of the tapered "
-            "beam's stiffness, and its error grows with that ratio (the last column). The paper's figures, "
-            "at a length we do not know, cannot be matched number by number; the two conclusions that do not "
-            "depend on the length are reproduced: the 0-degree cone equals its cylinders, and the stepped "
-            "representation converges slowly (n^-2) where the conical element captures the taper in one "
-            "element.", ""]
+            "**Where we agree and differ, and why.** " + _stepped_conclusions(results, default), ""]
     return out
 
 
-def _elasticity_section(results: tuple, image: Callable[[str], str]) -> list[str]:
+def _elasticity_section(results: tuple, tubes: tuple, image: Callable[[str], str]) -> list[str]:
     main = results[0]
     data = main.to_json()
     out = ["## Example 3: one beam element versus 3D elasticity (Fig. 8)", "",
@@ -280,7 +300,8 @@ def _elasticity_section(results: tuple, image: Callable[[str], str]) -> list[str
            f"![Mesh convergence]({image(FIGURES['fig8_convergence'])})", ""]
     for other in results[1:]:
         out += [f"At L = {other.length_m:g} m:", "", elasticity.table_markdown(other), ""]
-    out += ["**Where we agree and differ, and why.** " + elasticity.conclusions(results), ""]
+    out += ["**Where we agree and differ, and why.** " + elasticity.conclusions(results), "",
+            elasticity.zero_angle_conclusions(tubes), ""]
     return out
 
 
@@ -291,8 +312,8 @@ def generated_markdown() -> str:
            f"{len(raw_tables()['dofs'])} DOF (generated/, regenerated and checked by `make`).", "",
            "| matrix | title | prefactor | nonzero entries (of 144, or 12) |", "|---|---|---|---|"]
     for name, table in load_tables().items():
-        out.append(f"| {name} | {table.title} | {table.constant} l^{table.l_power} / "
-                   f"{table.denominator} | {len(table.entries)} |")
+        out.append(f"| {name} | {table.title} | `{table.constant} l^{table.l_power} / "
+                   f"{table.denominator}` | {len(table.entries)} |")
     return "\n".join(out) + "\n"
 
 
@@ -307,7 +328,7 @@ def document(results: Results, image: Callable[[str], str]) -> str:
            audit_summary_markdown(results.audit), "",
            *_chimney_section(results.chimney, image),
            *_stepped_section(results.stepped, results.stepped_default, image),
-           *_elasticity_section(results.elasticity, image)]
+           *_elasticity_section(results.elasticity, results.tubes, image)]
     return "\n".join(out).rstrip() + "\n"
 
 

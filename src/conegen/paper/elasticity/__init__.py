@@ -63,7 +63,7 @@ the same K11, K22 and the opposite K12 (v couples to no B).
 
 Modules: ``solid`` (the 3D model and the harmonic reference, one mesh), ``convergence`` (the
 mesh study of one cone, Richardson), ``cache`` (content-keyed JSON per cone), ``comparison``
-(the element against the solid at one length: ``study``), ``markdown`` (table, conclusions),
+(the element against the solid at one length: ``study``), ``markdown`` (table, conclusions, the tube at several lengths),
 ``figures`` (Fig. 8, mesh convergence).
 """
 
@@ -71,11 +71,11 @@ from .cache import DEFAULT_CACHE, SOLVER_VERSION, cache_key
 from .comparison import ANGLES_DEG, DEFAULT_LENGTH, ElasticityComparison, element_stiffness, study
 from .convergence import AngleConvergence, richardson
 from .figures import convergence_figure, figure
-from .markdown import conclusions, table_markdown
+from .markdown import conclusions, table_markdown, zero_angle_conclusions
 from .solid import (E, NU, TERMS, ConeGeometry, LevelResult, MeshSpec, harmonic_flexibility, solid_flexibility,
                     stiffness_terms)
 
 __all__ = ["ANGLES_DEG", "DEFAULT_CACHE", "DEFAULT_LENGTH", "NU", "SOLVER_VERSION", "TERMS", "AngleConvergence",
            "ConeGeometry", "E", "ElasticityComparison", "LevelResult", "MeshSpec", "cache_key", "conclusions",
            "convergence_figure", "element_stiffness", "figure", "harmonic_flexibility", "richardson",
-           "solid_flexibility", "stiffness_terms", "study", "table_markdown"]
+           "solid_flexibility", "stiffness_terms", "study", "table_markdown", "zero_angle_conclusions"]

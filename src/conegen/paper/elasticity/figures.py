@@ -19,8 +19,9 @@ def figure(result: ElasticityComparison, path) -> Path:
     for term in TERMS:
         ax.plot(result.angles_deg, result.ratio(term), color="black", marker=_MARKERS[term], markersize=8,
                 markerfacecolor="none" if term == "K12" else "black", linewidth=1.0, label=term)
-    ax.set_xlim(0.0, 75.0)
-    ax.set_xticks([0, 15, 30, 45, 60, 75])
+    margin = 0.05 * (max(result.angles_deg) - min(result.angles_deg) or 1.0)
+    ax.set_xlim(min(result.angles_deg) - margin, max(result.angles_deg) + margin)  # the data's angles, no further
+    ax.set_xticks(result.angles_deg)
     ax.set_xlabel("CONE ANGLE, DEGREES")
     ax.set_ylabel("STIFFNESS RATIO")
     ax.legend(title="TERM", frameon=False)

@@ -80,7 +80,7 @@ class SteppedResult:
     def to_json(self) -> str:
         """The figures' data, the reconstructed Table 2 and the choices, as JSON text."""
         def rows(a: np.ndarray) -> list:
-            return np.round(a, 12).tolist()
+            return a.tolist()
 
         data = {
             "length_m": self.length_m,

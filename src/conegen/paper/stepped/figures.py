@@ -24,7 +24,7 @@ def _draw(axes, result: SteppedResult, term: str) -> None:
     axes.axhline(1.0, color="black", linewidth=0.4, linestyle=":")
     axes.set_xlabel("NUMBER OF SUBELEMENTS")
     axes.set_ylabel(_FIGURES[term][1])
-    axes.xaxis.set_major_formatter("{x:.2f}")
+    axes.set_xticks(result.subelements)  # whole numbers of subelements
     axes.yaxis.set_major_formatter("{x:.2f}")
     axes.tick_params(direction="in")
 
