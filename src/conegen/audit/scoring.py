@@ -8,6 +8,7 @@ its listing's lines scored under each reading.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from fractions import Fraction
 
 from .checks import check_entry, prefactor_ratio
@@ -26,8 +27,14 @@ def _matched(lines: list[dict], layout: Layout, transform: str | None,
     return sum(c.matched for c in checks), sum(c.total for c in checks)
 
 
-def score_layouts(lines: list[dict], transforms: dict[str, str]) -> list[LayoutScore]:
-    """Printed members matched as read (index glyphs only) under every candidate layout."""
+def _no_step() -> None:
+    """The ``step`` of a scoring nobody follows."""
+
+
+def score_layouts(lines: list[dict], transforms: dict[str, str],
+                  step: Callable[[], None] = _no_step) -> list[LayoutScore]:
+    """Printed members matched as read (index glyphs only) under every candidate layout
+    (``step()`` after each layout)."""
     entries = [line for line in lines if line["kind"] == "entry"]
     scores = []
     for layout in candidate_layouts():
@@ -38,15 +45,19 @@ def score_layouts(lines: list[dict], transforms: dict[str, str]) -> list[LayoutS
             total += check.total
             transformed_matched += check.matched if line["matrix"] in transforms else 0
         scores.append(LayoutScore(layout.name, layout.is_identity, matched, total, transformed_matched))
+        step()
     return scores
 
 
 def _reading_scores(text: str, note: str, adopted: bool, listing: list[dict], matrix: str, transform: str,
-                    line_id: str) -> PrefactorReading:
+                    line_id: str, step: Callable[[], None]) -> PrefactorReading:
     ratio = prefactor_ratio(text, matrix)
     if ratio is None:
         raise ValueError(f"{line_id}: {text!r} is no multiple of the derived prefactor")
-    plain = {layout.name: _matched(listing, layout, None, ratio)[0] for layout in candidate_layouts()}
+    plain = {}
+    for layout in candidate_layouts():
+        plain[layout.name] = _matched(listing, layout, None, ratio)[0]
+        step()
     best = max(plain.values())
     return PrefactorReading(
         reading=text, note=note, adopted=adopted, ratio=ratio, members=_matched(listing, ADOPTED, None, ratio)[1],
@@ -56,33 +67,46 @@ def _reading_scores(text: str, note: str, adopted: bool, listing: list[dict], ma
         as_two_n_m=_matched(listing, ADOPTED, transform, ratio)[0])
 
 
-def prefactor_readings(lines: list[dict], transforms: dict[str, str]) -> list[PrefactorReadings]:
+def _read_prefactors(lines: list[dict], transforms: dict[str, str]) -> list[dict]:
+    """The prefactor lines with an ``alternative`` reading whose matrix has a listing transform."""
+    return [line for line in lines if line["kind"] == "prefactor" and "alternative" in line
+            and line["matrix"] in transforms]
+
+
+def layout_steps(lines: list[dict], transforms: dict[str, str]) -> int:
+    """The ``step()`` calls of ``layout_scores``: one per candidate layout, for the scores and for
+    each of the two readings of every prefactor line ``prefactor_readings`` scores."""
+    return len(candidate_layouts()) * (1 + 2 * len(_read_prefactors(lines, transforms)))
+
+
+def prefactor_readings(lines: list[dict], transforms: dict[str, str],
+                       step: Callable[[], None] = _no_step) -> list[PrefactorReadings]:
     """A listing's scores under each reading of its illegible prefactor line.
 
     For every prefactor line with an ``alternative`` whose matrix has a listing
     transform: per reading, the ratio of the read prefactor to the derived one,
     the best plain reading of the listing over all layouts, and the listing read
-    as N M and as 2 N M under the adopted layout.
+    as N M and as 2 N M under the adopted layout (``step()`` after each layout scored).
     """
     out = []
-    for line in lines:
-        if line["kind"] != "prefactor" or "alternative" not in line or line["matrix"] not in transforms:
-            continue
+    for line in _read_prefactors(lines, transforms):
         matrix = line["matrix"]
         listing = [e for e in lines if e["kind"] == "entry" and e["matrix"] == matrix]
         readings = [(line["reading"], line["illegible"], True),
                     (line["alternative"]["reading"], line["alternative"]["note"], False)]
         out.append(PrefactorReadings(line["id"], matrix, tuple(
-            _reading_scores(text, note, adopted, listing, matrix, transforms[matrix], line["id"])
+            _reading_scores(text, note, adopted, listing, matrix, transforms[matrix], line["id"], step)
             for text, note, adopted in readings)))
     return out
 
 
-def layout_scores(lines: list[dict], transforms: dict[str, str]) -> LayoutScores:
-    """Every candidate's score, the adopted one's, the best ``SHOWN``, the ties, the prefactor readings."""
-    scores = score_layouts(lines, transforms)
+def layout_scores(lines: list[dict], transforms: dict[str, str],
+                  step: Callable[[], None] = _no_step) -> LayoutScores:
+    """Every candidate's score, the adopted one's, the best ``SHOWN``, the ties, the prefactor readings
+    (``step()`` ``layout_steps`` times, as the work goes)."""
+    scores = score_layouts(lines, transforms, step)
     ranked = sorted(scores, key=lambda s: (-s.matched, not s.adopted, s.layout))
     adopted = next(s for s in scores if s.adopted)
     return LayoutScores(candidates=len(scores), adopted=adopted, best=tuple(ranked[:SHOWN]),
                         tied_with_adopted=sum(s.matched == adopted.matched for s in scores),
-                        prefactor_readings=tuple(prefactor_readings(lines, transforms)))
+                        prefactor_readings=tuple(prefactor_readings(lines, transforms, step)))

@@ -10,17 +10,19 @@ from pathlib import Path
 from ..element import Cone, Material, element_matrices
 from ..files import write_atomic
 from .arguments import UsageError, number
+from .progress import Progress
 
 
 def _audit(args: argparse.Namespace) -> int:
-    from ..audit import run_audit  # the audit (and its transcriptions) only where it runs
-    from ..audit.markdown import audit_markdown
+    with Progress("audit", None, unit="step") as progress:  # from the imports to the files written
+        from ..audit import run_audit  # the audit (and its transcriptions) only where it runs
+        from ..audit.markdown import audit_markdown
 
-    report = run_audit(with_layouts=not args.no_layouts)
-    if args.markdown:
-        write_atomic(args.markdown, audit_markdown(report))
-    if args.json_out:
-        write_atomic(args.json_out, report.to_json())
+        report = run_audit(with_layouts=not args.no_layouts, progress=progress.callback)
+        if args.markdown:
+            write_atomic(args.markdown, audit_markdown(report))
+        if args.json_out:
+            write_atomic(args.json_out, report.to_json())
     if args.json:
         print(report.to_json(), end="")
     else:

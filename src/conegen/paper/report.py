@@ -18,6 +18,7 @@ from __future__ import annotations
 import base64
 import json
 import math
+import re
 import sys
 import time
 from collections.abc import Callable
@@ -332,15 +333,30 @@ def document(results: Results, image: Callable[[str], str]) -> str:
     return "\n".join(out).rstrip() + "\n"
 
 
+#: A number in exponent notation (1.9e-05, +8.4e-01): the browser may break a line after its '-'.
+_EXPONENT_NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d+)?e[-+]?\d+")
+#: The text between two tags (not inside one: the embedded figures' base64 is no text).
+_TEXT = re.compile(r">([^<]+)<")
+
+
+def _numbers_unbroken(body: str) -> str:
+    """Every number in exponent notation in the text of ``body`` in a ``<span class="number">``, which
+    the page's style keeps on one line."""
+    def spans(text: re.Match) -> str:
+        return ">" + _EXPONENT_NUMBER.sub(r'<span class="number">\g<0></span>', text[1]) + "<"
+
+    return _TEXT.sub(spans, body)
+
+
 def html_document(markdown_text: str, title: str) -> str:
-    """A self-contained HTML page of the Markdown (Python-Markdown, tables)."""
+    """A self-contained HTML page of the Markdown (Python-Markdown, tables); no line breaks inside a number."""
     import markdown
 
-    body = markdown.markdown(markdown_text, extensions=["tables"], output_format="html")
+    body = _numbers_unbroken(markdown.markdown(markdown_text, extensions=["tables"], output_format="html"))
     style = ("body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;line-height:1.45}"
              "table{border-collapse:collapse;margin:1em 0;font-size:90%}"
              "td,th{border:1px solid #999;padding:.2em .5em;text-align:right}"
-             "img{max-width:100%;display:block;margin:1em auto}code{font-size:90%}")
+             "img{max-width:100%;display:block;margin:1em auto}code{font-size:90%}.number{white-space:nowrap}")
     return (f"<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{title}</title>\n"
             f"<style>{style}</style>\n</head>\n<body>\n{body}\n</body>\n</html>\n")
 
