@@ -26,7 +26,7 @@ from conegen.audit.classify import audit_line
 from conegen.audit.layouts import ADOPTED
 from conegen.audit.markdown import audit_markdown, audit_summary_markdown
 from conegen.audit.reading import MEMBER
-from conegen.audit.results import MisprintArgument, SystematicCorrection
+from conegen.audit.results import MisprintArgument, SystematicCorrection, TextualCorrection
 from conegen.audit.transcription import layout_reading, listing_transforms, load_transcription
 
 SEED = Path(__file__).resolve().parents[2].parent / "shared" / "seed" / "000_128c8d41b6a95b19.txt"
@@ -273,6 +273,7 @@ def test_json_written_is_to_dict(report: AuditReport, tmp_path: Path) -> None:
     assert json.loads(out.read_text(encoding="utf-8")) == report.to_dict()
     assert markdown.read_text(encoding="utf-8") == audit_markdown(report)
     assert result.stdout.startswith("audit of the printed appendix: exact 24, ocr-corrected 20, illegible 10")
+    assert result.stderr == ""  # no progress display: stderr is no terminal
 
 
 def test_the_json_document_holds_each_part(report: AuditReport) -> None:
@@ -288,3 +289,48 @@ def test_the_json_document_holds_each_part(report: AuditReport) -> None:
     without = run_audit(with_layouts=False)
     assert without.layouts is None
     assert without.to_dict() == {k: v for k, v in data.items() if k != "layouts"}
+
+
+def test_progress_counts_every_step_to_the_total(report: AuditReport) -> None:
+    """``run_audit(progress=...)`` reports ``(done, total)`` after each line classified and each
+    layout scored (the scores, and each reading of an illegible prefactor): done counts 1, 2, ...
+    up to the total, which is fixed from the start; without the layouts only the lines count."""
+    for with_layouts in (True, False):
+        calls: list[tuple[int, int]] = []
+        result = run_audit(with_layouts=with_layouts, progress=lambda done, total: calls.append((done, total)))
+        total = len(report.entries)
+        if with_layouts:
+            total += report.layouts.candidates * (1 + 2 * len(report.layouts.prefactor_readings))
+        assert calls == [(done, total) for done in range(1, total + 1)], (with_layouts, calls[:3], calls[-3:])
+        assert result.to_dict() == (report.to_dict() if with_layouts else
+                                    {k: v for k, v in report.to_dict().items() if k != "layouts"})
+
+
+def _rendered(markdown_text: str) -> tuple[str, str]:
+    """The HTML of Python-Markdown (tables, as the report) and its text (tags out, entities read)."""
+    import html
+
+    import markdown
+
+    page = markdown.markdown(markdown_text, extensions=["tables"], output_format="html")
+    return page, html.unescape(re.sub(r"<[^>]+>", "", page))
+
+
+def test_formulas_and_printed_text_reach_html_as_written(report: AuditReport) -> None:
+    """Rendered to HTML, neither audit.md nor the report's audit section turns a formula's ``*`` into
+    italics: no ``<em>``, and every misprint's printed and derived value, and every correction's
+    from/to text, is in the page's text as written."""
+    for text in (audit_markdown(report), audit_summary_markdown(report)):
+        page, shown = _rendered(text)
+        assert "<em>" not in page and "<strong>" not in page.replace("<strong>Listing", ""), page[:200]
+        for m in report.misprints:
+            assert m.argument.printed in shown and m.argument.derived in shown, m.argument.member
+    _, shown = _rendered(audit_markdown(report))
+    corrections = [c for e in report.entries for c in e.corrections if isinstance(c, TextualCorrection)]
+    assert corrections
+    for c in corrections:
+        assert c.from_text in shown and c.to_text in shown, (c.from_text, c.to_text)
+    for e in report.entries:
+        for c in e.corrections:
+            if isinstance(c, (MisprintArgument, TextualCorrection)):
+                assert " ".join(c.note.split()) in " ".join(shown.split()), c.note

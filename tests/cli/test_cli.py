@@ -1,11 +1,20 @@
-"""The command line: negative numbers, every backend, --version and --help, and one clean
-line (exit 2, no traceback) for every bad input."""
+"""The command line: negative numbers, every backend, --version and --help, one clean
+line (exit 2, no traceback) for every bad input, and the audit's progress display."""
 
 from __future__ import annotations
 
+import fcntl
+import io
 import json
+import os
+import pty
+import re
+import struct
 import subprocess
 import sys
+import termios
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -108,3 +117,74 @@ def test_usage_errors_are_one_clean_message(args):
     result = conegen(*args)
     assert result.returncode == 2
     assert "Traceback" not in result.stderr and result.stderr.strip()
+
+
+def _on_a_terminal(*args: str) -> tuple[subprocess.CompletedProcess, list[tuple[float, bytes]]]:
+    """Run ``conegen ARGS`` with stderr a 100-column pseudo-terminal, read as it comes (time, bytes)."""
+    controller, terminal = pty.openpty()
+    fcntl.ioctl(terminal, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    chunks: list[tuple[float, bytes]] = []
+    start = time.perf_counter()
+
+    def read() -> None:
+        while True:
+            try:
+                chunk = os.read(controller, 4096)
+            except OSError:
+                return
+            if not chunk:
+                return
+            chunks.append((time.perf_counter() - start, chunk))
+
+    try:
+        process = subprocess.Popen([sys.executable, "-m", "conegen", *args], stdout=subprocess.PIPE,
+                                   stderr=terminal, text=True)
+        os.close(terminal)
+        terminal = None
+        reader = threading.Thread(target=read)
+        reader.start()
+        stdout, _ = process.communicate(timeout=300)
+        reader.join(timeout=10)
+    finally:
+        if terminal is not None:
+            os.close(terminal)
+        os.close(controller)
+    return subprocess.CompletedProcess(process.args, process.returncode, stdout, None), chunks
+
+
+def test_audit_shows_its_progress_on_a_terminal():
+    """`conegen audit` with stderr a terminal: a progress display from the start (before the first
+    second of a run of several) to the last step, redrawn a bounded number of times, then cleared;
+    stdout is the same summary as without a terminal (which gets no display: test_audit.py)."""
+    result, chunks = _on_a_terminal("audit")
+    assert result.returncode == 0 and result.stdout.startswith("audit of the printed appendix: exact 24")
+    shown = b"".join(chunk for _, chunk in chunks).decode(errors="replace")
+    assert "audit" in shown and "\r" in shown, shown
+    counts = re.findall(r"(\d+)/(\d+)", shown)
+    done, total = counts[-1]
+    assert done == total and int(total) > 3000, counts[-1]  # the 3072 layouts and more
+    assert len(counts) < 200, len(counts)  # redrawn at most every 0.1 s, not at each of the steps
+    assert chunks[0][0] < 0.5 * chunks[-1][0]  # shown long before the end
+    assert shown.rstrip(" ").endswith("\r")  # the line cleared at the end
+
+
+def test_progress_without_tqdm_is_a_throttled_counter(monkeypatch):
+    """Without tqdm the display is a plain counter; thousands of steps in a moment are drawn a few times
+    (the first and the last always), and the line is cleared at the end."""
+    from conegen.cli.progress import Progress
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    stream = Terminal()
+    monkeypatch.setattr(sys, "stderr", stream)
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # import tqdm fails
+    with Progress("audit", None, unit="step") as progress:
+        for done in range(1, 10001):
+            progress.callback(done, 10000)
+    frames = stream.getvalue().split("\r")
+    counters = [frame for frame in frames if frame.startswith("audit: ") and "/" in frame]
+    assert counters[0] == "audit: 1/10000" and counters[-1] == "audit: 10000/10000"
+    assert len(counters) < 20, len(counters)
+    assert frames[-1] == "" and frames[-2].strip() == ""

@@ -163,6 +163,23 @@ def test_table_and_figures(coarse_study, tmp_path):
     assert el.conclusions([result])
 
 
+def test_fig8_axis_ends_with_the_data(coarse_study, tmp_path, monkeypatch):
+    """Fig. 8's angle axis runs over the computed angles (ticks at each), not to 75 degrees past them."""
+    from conegen.paper.elasticity import figures
+
+    caught = []
+    save = figures.save_png
+    monkeypatch.setattr(figures, "save_png", lambda figure, path: (caught.append(figure), save(figure, path))[1])
+    result = coarse_study[0]
+    el.figure(result, tmp_path / "fig8.png")
+    axes = caught[0].axes[0]
+    low, high = axes.get_xlim()
+    span = max(result.angles_deg) - min(result.angles_deg)
+    assert min(result.angles_deg) - 0.1 * span <= low < min(result.angles_deg)
+    assert max(result.angles_deg) < high <= max(result.angles_deg) + 0.1 * span
+    assert list(axes.get_xticks()) == list(result.angles_deg)
+
+
 # --------------------------------------------------------------------------- the cache
 
 def _numbers(result: el.ElasticityComparison) -> dict:

@@ -17,6 +17,7 @@ import pytest
 
 from conegen import cli
 from conegen.audit.markdown import audit_markdown
+from conegen.element.coefficients import load_tables
 from conegen.paper import elasticity, report, stepped
 from conegen.paper.requirements import paper_requirements
 
@@ -108,6 +109,90 @@ def test_report_numbers_come_from_results(written):
         assert f"{value:.4f}" in text
     zero = data["stepped_cylinders"]["angles_deg"].index(0.0)
     assert np.allclose(data["stepped_cylinders"]["K22_ratio"][zero], 1.0, rtol=0, atol=1e-10)
+
+
+def _prose(out) -> str:
+    """The report's sentences: report.md without its tables and figures, each paragraph on one line."""
+    lines = (out / "report.md").read_text().splitlines()
+    return "\n".join(line for line in lines if not line.startswith(("|", "![")))
+
+
+def test_example2_sentences_are_computed_from_results_json(written):
+    """Example 2's conclusions state what results.json holds: the 0-degree ratios' distance from 1 (which
+    the unrounded ratios let one check), the stepped cylinders' error at n = 8 and observed order from
+    n = 4 to 8, and the one-element error over the lengths; no order is typed in."""
+    out, _, _ = written
+    text, data = _prose(out), json.loads((out / "results.json").read_text())["stepped_cylinders"]
+    angles, n = data["angles_deg"], data["subelements"]
+    zero = angles.index(0.0)
+    deviation = max(float(np.max(np.abs(np.array(data[f"{t}_ratio"][zero]) - 1))) for t in stepped.TERMS)
+    assert 0 < deviation < 1e-10
+    assert f"every ratio, for every n, is 1 to {deviation:.1e} (L = {data['length_m']:g} m)" in text
+    tapered = [a for a, angle in enumerate(angles) if angle > 0]
+    errors = np.abs(np.array([data[f"{t}_stepped_over_exact"] for t in ("K11", "K12", "K22")])[:, tapered] - 1)
+    half, last = n.index(4), n.index(8)
+    orders = np.log(errors[..., half] / errors[..., last]) / np.log(2)
+    assert (f"at n = 8 is at most {errors[..., last].max():.1e}" in text
+            and f"observed order of {orders.min():.2f} to {orders.max():.2f} (median {np.median(orders):.2f}" in text)
+    growth = [r["cone_over_exact"]["K22"][-1] for r in data["lengths"]]
+    assert ", ".join(f"{g:.3f}" for g in growth) in text
+    assert "n^-2" not in text and "~1e-12" not in text
+
+
+def test_example3_sentences_are_computed_from_results_json(written):
+    """Example 3's conclusions on the tube (0 deg) and at the largest angle state results.json's numbers:
+    the tube's ratios at every length, where K11's deviation changes sign, the flexibility offset of f22
+    and the tip-flexibility ratios; no end effect "falling as 1/L" blamed on the fixed face."""
+    out, _, _ = written
+    text, data = _prose(out), json.loads((out / "results.json").read_text())["elasticity"]
+    tubes = sorted(data["tubes"], key=lambda r: r["length_m"])
+    assert [r["length_m"] for r in tubes] == sorted(report.TUBE_LENGTHS)
+    for r in tubes:
+        assert f"{r['K11_ratio'][0]:.4f}, {r['K12_ratio'][0]:.4f}, {r['K22_ratio'][0]:.4f} (L = {r['length_m']:g} m)" in text
+    deviation = [r["K11_ratio"][0] - 1 for r in tubes]
+    for a, b, r, s in zip(deviation, deviation[1:], tubes, tubes[1:]):
+        assert (f"between L = {r['length_m']:g} and {s['length_m']:g} m" in text) == (a * b < 0)
+    element = [np.linalg.inv(r["K_element"][0]) for r in tubes]
+    solid = [np.linalg.inv(r["K_elasticity"][0]) for r in tubes]
+    offset = np.array([s[1, 1] - e[1, 1] for s, e in zip(solid, element)])
+    assert f"by {abs(offset.mean()):.3e} rad/(N m)" in text or f"by {abs(offset).min():.3e} to" in text
+    assert ", ".join(f"{s[0, 0] / e[0, 0]:.4f}" for s, e in zip(solid, element)) in text
+    assert "fixed face also stops" not in text and "an end effect that falls as 1/L" not in text
+    coupling = [K[-1][0][1] ** 2 / (K[-1][0][0] * K[-1][1][1]) for K in (data["K_elasticity"], data["K_element"])]
+    assert f"c is {coupling[0]:.3f} for the solid against {coupling[1]:.3f} for the element" in text
+
+
+def _page_text(page: str) -> str:
+    import html
+
+    return html.unescape(re.sub(r"<[^>]+>", "", page))
+
+
+def test_formulas_reach_the_page_as_written(written):
+    """report.html (the Markdown rendered) turns no ``*`` of a formula into italics: no ``<em>`` at
+    all, and each generated matrix's prefactor and each misprint's printed and derived value is in the
+    page's text as written."""
+    out, results, _ = written
+    page = (out / "report.html").read_text()
+    assert "<em>" not in page
+    shown = _page_text(page)
+    for table in load_tables().values():
+        assert f"{table.constant} l^{table.l_power} / {table.denominator}" in shown, table.constant
+    for m in results.audit.misprints:
+        assert m.argument.printed in shown and m.argument.derived in shown, m.argument.member
+
+
+def test_numbers_do_not_wrap_inside(written):
+    """Each number in exponent notation in the page's text sits in a span the style keeps on one line
+    (the browser would break "1.91e-" / "05" at 1280 px)."""
+    out, _, _ = written
+    page = (out / "report.html").read_text()
+    assert ".number{white-space:nowrap}" in page
+    body = page.split("<body>", 1)[1]
+    outside = "".join(re.findall(r">([^<]*)<", re.sub(r'<span class="number">[^<]*</span>', "", body)))
+    loose = re.findall(r"\d+(?:\.\d+)?e[-+]?\d+", outside)
+    assert not loose, loose[:5]
+    assert len(re.findall(r'<span class="number">[-+]?\d+(?:\.\d+)?e[-+]?\d+</span>', body)) > 100
 
 
 class _Sources(html.parser.HTMLParser):

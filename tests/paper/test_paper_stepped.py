@@ -224,7 +224,7 @@ def test_json_holds_the_figures_data(default):
     assert data["angles_deg"] == list(st.ANGLES_DEG)
     for term in TERMS:
         assert np.array(data[f"{term}_ratio"]).shape == (5, 8)
-        np.testing.assert_allclose(data[f"{term}_ratio"], default.ratio(term), rtol=0, atol=1e-12)
+        assert data[f"{term}_ratio"] == default.ratio(term).tolist()  # unrounded: the report's 1 to 7e-14 checks
     assert data["radius_rule"].startswith("midpoint") and len(data["cone_table"]) == 5
     assert "not the paper's data" in data["reconstruction"]
     assert st.stepped_comparison().to_json() == default.to_json()  # deterministic
@@ -237,3 +237,22 @@ def test_figures_are_written_as_png(default, tmp_path):
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with pytest.raises(ValueError, match="term"):
         st.plot_term(default, "K33", tmp_path / "x.png")
+
+
+def test_subelement_axes_are_whole_numbers(default, tmp_path, monkeypatch):
+    """Figs 5-7, 9, 10 and the panel over the lengths: the number of subelements is labelled 1 ... 8,
+    one tick each, not 1.00 ... 8.00."""
+    pytest.importorskip("matplotlib")
+    from conegen.paper.stepped import figures
+
+    caught = []
+    save = figures.save_png
+    monkeypatch.setattr(figures, "save_png", lambda figure, path: (caught.append(figure), save(figure, path))[1])
+    st.plot_figures(default, tmp_path)
+    st.plot_lengths([default], tmp_path / "panel.png")
+    assert len(caught) == len(TERMS) + 1
+    for figure in caught:
+        figure.canvas.draw()
+        for axes in figure.axes:
+            labels = [tick.get_text() for tick in axes.get_xticklabels()]
+            assert labels == [str(n) for n in default.subelements], labels

@@ -41,9 +41,15 @@ Elasticity model (the definitions are prescribed, not the paper's, whose text is
 
 Findings (L = 0.1 m, the report's meshes; ``tests/paper/test_paper_elasticity.py`` checks the method):
 
-* The tube (0 deg) is within 0.6 % of the element, i.e. of the Timoshenko cantilever:
-  the full clamp's end effect, which falls as 1 / L. With the taper the element / solid
-  ratios dip below 1 (K12 0.75 at 30 deg), then rise steeply (60 deg: K11 2.59, K12 1.89,
+* The tube (0 deg), where the element is the Timoshenko cantilever: the element / solid
+  stiffness ratios are within 0.6 % of 1 at L = 0.1 m, but their deviation follows no power
+  of L (K11 -0.65, -0.89, +0.42, +5.8, +13.7 % at L = 0.4, 0.2, 0.1, 0.05, 0.025 m: halving
+  0.1 m multiplies it by 14, near a change of sign). The flexibilities separate two effects:
+  the solid's f22 is below the element's by the same 1.56e-8 rad/(N m) at every length (a
+  stiffening at the fixed face, as a rigid root 0.86 mm long would give: its share of f22
+  falls as 1 / L), while its tip deflection f11 is 1.14 and 1.04 times the element's at
+  0.025 and 0.05 m and 0.99 from 0.1 m up (the report's ``TUBE_LENGTHS``).
+* With the taper the element / solid ratios dip below 1 (K12 0.75 at 30 deg), then rise steeply (60 deg: K11 2.59, K12 1.89,
   K22 5.97): the face tractions normal to the axis act largely across the inclined wall,
   which bends locally, so the definitions of load and displacement matter at large
   angles; in flexibility the element's tip deflection is 3 % of the solid's at 60 deg.
