@@ -148,7 +148,8 @@ def test_example3_sentences_are_computed_from_results_json(written):
     tubes = sorted(data["tubes"], key=lambda r: r["length_m"])
     assert [r["length_m"] for r in tubes] == sorted(report.TUBE_LENGTHS)
     for r in tubes:
-        assert f"{r['K11_ratio'][0]:.4f}, {r['K12_ratio'][0]:.4f}, {r['K22_ratio'][0]:.4f} (L = {r['length_m']:g} m)" in text
+        ratios = ", ".join(f"{r[f'{t}_ratio'][0]:.4f}" for t in ("K11", "K12", "K22"))
+        assert f"{ratios} (L = {r['length_m']:g} m)" in text
     deviation = [r["K11_ratio"][0] - 1 for r in tubes]
     for a, b, r, s in zip(deviation, deviation[1:], tubes, tubes[1:]):
         assert (f"between L = {r['length_m']:g} and {s['length_m']:g} m" in text) == (a * b < 0)

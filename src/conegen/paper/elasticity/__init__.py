@@ -49,10 +49,11 @@ Findings (L = 0.1 m, the report's meshes; ``tests/paper/test_paper_elasticity.py
   stiffening at the fixed face, as a rigid root 0.86 mm long would give: its share of f22
   falls as 1 / L), while its tip deflection f11 is 1.14 and 1.04 times the element's at
   0.025 and 0.05 m and 0.99 from 0.1 m up (the report's ``TUBE_LENGTHS``).
-* With the taper the element / solid ratios dip below 1 (K12 0.75 at 30 deg), then rise steeply (60 deg: K11 2.59, K12 1.89,
-  K22 5.97): the face tractions normal to the axis act largely across the inclined wall,
-  which bends locally, so the definitions of load and displacement matter at large
-  angles; in flexibility the element's tip deflection is 3 % of the solid's at 60 deg.
+* With the taper the element / solid ratios dip below 1 (K12 0.75 at 30 deg), then rise
+  steeply (60 deg: K11 2.59, K12 1.89, K22 5.97): the face tractions normal to the axis act
+  largely across the inclined wall, which bends locally, so the definitions of load and
+  displacement matter at large angles; in flexibility the element's tip deflection is 3 %
+  of the solid's at 60 deg.
 * Richardson-extrapolated values agree with the harmonic reference within 3.4e-4 (the
   finest 3D level within 1.3e-3 at 60 deg, 4e-4 at 45 deg and below); observed orders
   2.0 (60 deg) to 2.9 (0 deg), the clamped outer corner's singularity limiting them.
@@ -69,8 +70,8 @@ the same K11, K22 and the opposite K12 (v couples to no B).
 
 Modules: ``solid`` (the 3D model and the harmonic reference, one mesh), ``convergence`` (the
 mesh study of one cone, Richardson), ``cache`` (content-keyed JSON per cone), ``comparison``
-(the element against the solid at one length: ``study``), ``markdown`` (table, conclusions, the tube at several lengths),
-``figures`` (Fig. 8, mesh convergence).
+(the element against the solid at one length: ``study``), ``markdown`` (table, conclusions, the tube
+at several lengths), ``figures`` (Fig. 8, mesh convergence).
 """
 
 from .cache import DEFAULT_CACHE, SOLVER_VERSION, cache_key
