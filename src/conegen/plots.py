@@ -174,7 +174,8 @@ def _phase_curve(rpm: np.ndarray, phase: np.ndarray, amplitude: np.ndarray) -> t
 
 def plot_unbalance_response(response: Response, path) -> Path:
     """Bode plots of ``analysis.unbalance_response``: amplitude (log) and phase per node, v and w; the
-    phase only where the response is not zero (at 0 rpm it is undefined)."""
+    phase only where the response is not zero (at 0 rpm it is undefined); the speeds without a
+    steady state (``Response.stable``) shaded."""
     figure = new_figure(figsize=(8, 7), layout="constrained")
     rpm = np.asarray(response.speeds, dtype=float) / RPM
     amplitude_axes = figure.add_subplot(2, 1, 1)
@@ -192,6 +193,7 @@ def plot_unbalance_response(response: Response, path) -> Path:
         phase_axes.plot(*_phase_curve(rpm, w_phase[:, j], w_amp[:, j]), "--", color=c)
     if np.any(np.concatenate([v_amp.ravel(), w_amp.ravel()]) > 0):
         amplitude_axes.set_yscale("log", nonpositive="mask")  # a zero amplitude (0 rpm) is not drawn
+    _shade_unstable(rpm, response.stable, (amplitude_axes, phase_axes))
     amplitude_axes.set_ylabel("amplitude (m)")
     amplitude_axes.set_title("unbalance response")
     amplitude_axes.grid(True, which="both", alpha=0.3)
@@ -202,6 +204,25 @@ def plot_unbalance_response(response: Response, path) -> Path:
     phase_axes.set_yticks(range(-180, 181, 90))
     phase_axes.grid(True, alpha=0.3)
     return save_png(figure, path)
+
+
+def _shade_unstable(rpm: np.ndarray, stable, axes) -> None:
+    """Shade the speeds where no steady state exists (``Response.stable`` False): from midway to
+    the last stable sample before each unstable run to midway to the first stable one after it."""
+    if stable is None or np.all(stable):
+        return
+    flags = np.asarray(stable, dtype=bool)
+    edges = np.concatenate([[rpm[0]], (rpm[1:] + rpm[:-1]) / 2, [rpm[-1]]])
+    start = None
+    for i, ok in enumerate(np.append(flags, True)):
+        if not ok and start is None:
+            start = i
+        elif ok and start is not None:
+            for j, ax in enumerate(axes):
+                ax.axvspan(edges[start], edges[i], color="0.85", zorder=0,
+                           label="unstable: no steady state" if j == 0 and start == np.argmin(flags) else None)
+            start = None
+    axes[0].legend(fontsize=7, ncol=2)
 
 
 def _outside_noise_floor(log_dec) -> np.ndarray:

@@ -88,6 +88,19 @@ def test_unbalance_phase_is_not_drawn_at_zero_amplitude_nor_across_a_wrap(drawn,
     assert any(np.isnan(curve.get_ydata()[1:]).any() for curve in curves)  # the wraps of this response
 
 
+def test_unbalance_shades_the_speeds_without_a_steady_state(drawn, tmp_path):
+    """Above the onset of instability (internal_damping: 4012 rpm) the response is no steady state:
+    the plot shades from midway between the last stable and first unstable samples to the end."""
+    system = assemble(load_rotor(EXAMPLES / "internal_damping.toml"))
+    speeds = np.linspace(3000.0, 8000.0, 11)
+    response = analysis.unbalance_response(system, speeds * RPM, [8])
+    plots.plot_unbalance_response(response, tmp_path / "bode.png")
+    for axes in drawn[-1].axes:
+        extents = sorted((p.get_x(), p.get_x() + p.get_width()) for p in axes.patches)
+        assert extents == [(pytest.approx(4250.0), pytest.approx(8000.0))]
+    assert "unstable: no steady state" in [t.get_text() for t in drawn[-1].axes[0].get_legend().get_texts()]
+
+
 def _overlap(a, b) -> bool:
     return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
 
