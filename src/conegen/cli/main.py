@@ -1,9 +1,11 @@
 """The entry point of the command line (``conegen``, ``python -m conegen``).
 
 Commands: ``element``, ``audit``, ``report`` (``commands``) and the rotor commands on a TOML
-model file (``rotor``). Bad input (a value, a model file, a missing optional package) is one
-line on stderr with exit status 2; a failed computation is one line with exit status 1
-(``CONEGEN_DEBUG=1`` shows its traceback); no traceback reaches the user otherwise.
+model file (``rotor``). Bad input (a value, a model file, a missing optional package, a file
+that cannot be read or written, a model too large or too deep for the machine) is one line on
+stderr with exit status 2, naming the file; a failed computation is one line with exit status 1
+(``CONEGEN_DEBUG=1`` shows its traceback); no traceback reaches the user otherwise, and no
+control character of a message reaches the terminal (``conegen.rotor.values.printable``).
 """
 
 from __future__ import annotations
@@ -14,8 +16,9 @@ import sys
 
 from .. import __version__
 from ..element import BackendUnavailable
+from ..rotor.values import printable
 from . import commands, rotor
-from .arguments import Parser, UsageError, attach_negative_values, numeric_options
+from .arguments import Parser, UsageError, attach_values, value_options
 
 DESCRIPTION = """\
 Derive, audit and evaluate the conical Timoshenko rotor element of Greenhill,
@@ -37,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run one command on ``argv`` (default ``sys.argv[1:]``); its exit status."""
     top = parser()
     argv = list(sys.argv[1:] if argv is None else argv)
-    args = top.parse_args(attach_negative_values(argv, numeric_options(top)))
+    args = top.parse_args(attach_values(argv, value_options(top)))
     try:
         return args.run(args)
     except BrokenPipeError:
@@ -45,8 +48,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"conegen {args.command}: interrupted", file=sys.stderr)
         return 130
-    except (UsageError, ValueError, TypeError, OSError, BackendUnavailable) as error:
+    except (UsageError, ValueError, TypeError, BackendUnavailable) as error:
         print(f"conegen {args.command}: {_one_line(error)}", file=sys.stderr)
+        return 2
+    except (OSError, RecursionError, OverflowError, MemoryError) as error:
+        print(f"conegen {args.command}: {_one_line(_beyond_limits(error, getattr(args, 'model', None)))}",
+              file=sys.stderr)
         return 2
     except Exception as error:  # a failed computation: one line, no traceback (unless asked for)
         if os.environ.get("CONEGEN_DEBUG"):
@@ -55,5 +62,21 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
-def _one_line(error: BaseException) -> str:
-    return " ".join(str(error).split()) or type(error).__name__
+def _beyond_limits(error: BaseException, model: object) -> str:
+    """The message of an error of the machine's limits (a file, memory, recursion, the range of
+    double precision), naming the file: the error's own, else the command's model file."""
+    if isinstance(error, OSError) and error.filename is not None:
+        return f"{error.filename}: {error.strerror or error}"
+    where = f"{model}: " if model is not None else ""
+    if isinstance(error, OSError):
+        return f"{where}{error.strerror or error}"
+    if isinstance(error, MemoryError):
+        return f"{where}not enough memory for the model or the request ({_one_line(error)})"
+    if isinstance(error, RecursionError):
+        return f"{where}nested too deeply to process ({_one_line(error)})"
+    return f"{where}a value beyond the range of double precision ({_one_line(error)})"
+
+
+def _one_line(error: BaseException | str) -> str:
+    text = " ".join(str(error).split()) or type(error).__name__
+    return printable(text)

@@ -109,8 +109,10 @@ class Material:
 
     @cached_property
     def magnitudes(self) -> np.ndarray:
-        """Extremes of rho, E and G k (``magnitudes``)."""
-        return extremes(self.rho, self.E, self.G * self.shear_factor)
+        """Extremes of rho, E and G k (``magnitudes``; a product beyond double precision shows as
+        inf or 0, and the range check then names its factor, without a warning)."""
+        with np.errstate(over="ignore", under="ignore"):
+            return extremes(self.rho, self.E, self.G * self.shear_factor)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Material):

@@ -16,6 +16,7 @@ from functools import lru_cache
 import numpy as np
 
 from .coefficients import load_tables
+from .validate import InvalidValue
 
 #: Log10 magnitude factors of one element: length, section area and inertia
 #: scales (largest end), squared radius scale, and the material and load inputs.
@@ -140,8 +141,8 @@ def check_range(v: dict[str, np.ndarray], names: tuple[str, ...], offset: int) -
     owner = owners[check]
     what = f"the {load_tables()[owner].title[0].lower()}{load_tables()[owner].title[1:]}" if owner else "an intermediate"
     where = f"element {offset + element}: " if v["length"].shape[0] > 1 or offset else ""
-    raise ValueError(f"{field}: out of range ({where}{value!r}): {what} would {direction} "
-                     f"double precision (magnitude ~1e{magnitude:+.0f})")
+    reason = f"{what} would {direction} double precision (magnitude ~1e{magnitude:+.0f})"
+    raise InvalidValue(f"{field}: out of range ({where}{value!r}): {reason}", field, offset + element, value, reason)
 
 
 def _culprit(factor: str, v: dict[str, np.ndarray], k: int) -> tuple[str, float]:

@@ -3,8 +3,9 @@
 Accepted: a real number (``int``, ``float``, a NumPy integer or floating scalar,
 any ``numbers.Real`` but ``bool``) or a 1-D list, tuple or array of them. Anything
 else raises ``InvalidInputType`` (a ``TypeError`` that is also a ``ValueError``)
-naming the field; a wrong shape or a bad value raises ``ValueError`` naming the
-field and, in a batch, the element.
+naming the field; a wrong shape raises ``ValueError`` naming the field, and a bad
+value ``InvalidValue`` (a ``ValueError``) naming the field and, in a batch, the
+element, and holding both (so that a caller can name them its own way).
 """
 
 from __future__ import annotations
@@ -16,6 +17,16 @@ import numpy as np
 
 class InvalidInputType(TypeError, ValueError):
     """An input of the wrong type; a ``ValueError`` too, so ``except ValueError`` catches every bad input."""
+
+
+class InvalidValue(ValueError):
+    """A value out of its range: the message, and its ``field`` (e.g. "Material.E"), ``element``
+    (its index in the caller's batch), ``value`` and ``reason`` (the message without the field,
+    the element and the value)."""
+
+    def __init__(self, message: str, field: str, element: int, value: float, reason: str) -> None:
+        super().__init__(message)
+        self.field, self.element, self.value, self.reason = field, element, value, reason
 
 
 def describe(value) -> str:
@@ -91,7 +102,7 @@ def _fail(name: str, message: str, bad: np.ndarray, values: np.ndarray) -> None:
     index = int(np.flatnonzero(bad)[0])
     value = float(values[index])
     where = f" (element {index}: {value!r})" if values.shape[0] > 1 else f" ({value!r})"
-    raise ValueError(f"{name}: {message}{where}")
+    raise InvalidValue(f"{name}: {message}{where}", name, index, value, message)
 
 
 def require(name: str, values: np.ndarray, ok: np.ndarray, message: str) -> None:

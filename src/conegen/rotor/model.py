@@ -16,6 +16,8 @@ strain is continuous; see ``Rotor.shear_breaks``).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Literal
@@ -23,9 +25,10 @@ from typing import Literal
 import numpy as np
 
 from ..element import Cone, Material
+from ..element.validate import InvalidValue
 from . import values
 from .nodes import NODE_DOFS, Bearing, BearingLaw, Disk, PointMass, Support, Unbalance
-from .shaft import Segment, ShaftMaterial, hollow_circle_shear_factor
+from .shaft import MAX_ELEMENTS, Segment, ShaftMaterial, hollow_circle_shear_factor
 
 __all__ = ["NODE_DOFS", "Bearing", "BearingLaw", "Disk", "DistributedUnbalance", "PointMass",
            "Rotor", "Segment", "ShaftMaterial", "ShearForm", "Support", "Unbalance", "hollow_circle_shear_factor"]
@@ -74,6 +77,9 @@ class Rotor:
         values.choice(self.label, "shear", self.shear, ("nodal", "condensed"))
         if not isinstance(self.name, str):
             raise ValueError(f"{self.label}: name must be a string, got {values.kind(self.name)} {values.show(self.name)}")
+        if self.n_elements > MAX_ELEMENTS:
+            raise ValueError(f"{self.label}: the segments hold {self.n_elements:,} elements; a rotor holds at most "
+                             f"{MAX_ELEMENTS:,} (conegen.rotor.shaft.MAX_ELEMENTS)")
         nodes = self.n_nodes
         for item in (*self.disks, *self.bearings, *self.point_masses, *self.supports, *self.unbalances):
             if not 0 <= item.node < nodes:
@@ -83,9 +89,14 @@ class Rotor:
                 raise ValueError(f"{item.label}: segment {item.segment} is out of range "
                                  f"(0..{len(self.segments) - 1})")
 
+    @cached_property
+    def segment_starts(self) -> np.ndarray:
+        """The first element of each segment, and the number of elements last."""
+        return np.concatenate([[0], np.cumsum([s.elements for s in self.segments])]).astype(np.intp)
+
     @property
     def n_elements(self) -> int:
-        return sum(s.elements for s in self.segments)
+        return int(self.segment_starts[-1])
 
     @property
     def n_nodes(self) -> int:
@@ -110,14 +121,45 @@ class Rotor:
     def cones(self) -> Cone:
         """Every element of the shaft as one ``Cone`` (validated once, as the element layer does)."""
         parts = [s.radii() for s in self.segments]
-        return Cone(*(np.concatenate(column) for column in zip(*parts)))
+        with self.element_errors_named():
+            return Cone(*(np.concatenate(column) for column in zip(*parts)))
 
     @cached_property
     def materials(self) -> Material:
         """Per-element material of the element API (E, G, rho, shear factor)."""
-        seg = [s for s in self.segments for _ in range(s.elements)]
-        return Material([s.material.E for s in seg], [s.material.G for s in seg],
-                        [s.material.rho for s in seg], np.concatenate([s.shear_factors() for s in self.segments]))
+        counts = [s.elements for s in self.segments]
+        with self.element_errors_named():
+            return Material(*(np.repeat([getattr(s.material, key) for s in self.segments], counts)
+                              for key in ("E", "G", "rho")),
+                            np.concatenate([s.shear_factors() for s in self.segments]))
+
+    @contextmanager
+    def element_errors_named(self) -> Iterator[None]:
+        """Around the element layer's work on ``cones`` and ``materials``: a value it rejects
+        (``InvalidValue``, naming "Material.E" and an element) is a ValueError naming the model
+        item and key it comes from (for a model file: the file, the table and the key)."""
+        try:
+            yield
+        except InvalidValue as error:
+            raise ValueError(self._element_error(error)) from None
+
+    def _element_error(self, error: InvalidValue) -> str:
+        segment_index = int(np.searchsorted(self.segment_starts, error.element, side="right")) - 1
+        segment = self.segments[segment_index]
+        kind, _, name = error.field.partition(".")
+        if kind == "Material" and name in ("E", "G", "rho"):
+            return (f"{segment.material.label}: {name} = {getattr(segment.material, name)!r} is out of range: "
+                    f"{error.reason}")
+        if kind == "eccentricity":
+            item = next(u for u in self.distributed_unbalances if u.segment == segment_index)
+            return f"{item.label}: eccentricity = {list(item.eccentricity)!r} is out of range: {error.reason}"
+        key = {"Cone.length": "length", "Cone.Ri": "outer_diameter", "Cone.Rj": "outer_diameter",
+               "Cone.ri": "inner_diameter", "Cone.rj": "inner_diameter", "Material.shear_factor": "shear_factor",
+               "axial_load": "axial_load"}[error.field]
+        value = getattr(segment, key)
+        shown = list(value) if isinstance(value, tuple) else value
+        each = f" (element length {segment.length / segment.elements!r})" if key == "length" else ""
+        return f"{segment.label}: {key} = {shown!r}{each} is out of range: {error.reason}"
 
     def element_values(self, key: str) -> np.ndarray:
         """Per-element eta_v, eta_h or axial_load."""
@@ -132,12 +174,11 @@ class Rotor:
         factor; a change of taper alone keeps A continuous), of axial load, and any node
         with a disk, bearing, seal, point mass or support (a point force)."""
         breaks = {item.node for item in (*self.disks, *self.bearings, *self.point_masses, *self.supports)}
-        node = 0
-        for left, right in zip(self.segments, self.segments[1:]):
-            node += left.elements
+        for left, right, node in zip(self.segments, self.segments[1:], self.segment_starts[1:-1].tolist()):
             smooth = (left.material == right.material and left.outer_diameter[1] == right.outer_diameter[0]
                       and left.inner_diameter[1] == right.inner_diameter[0]
                       and left.shear_factor == right.shear_factor and left.axial_load == right.axial_load)
             if not smooth:
                 breaks.add(node)
-        return frozenset(b for b in breaks if 0 < b < self.n_nodes - 1)
+        last = self.n_nodes - 1
+        return frozenset(b for b in breaks if 0 < b < last)

@@ -65,12 +65,24 @@ Errors are one ``ValueError`` naming the file, the table and the key, e.g.
 their types and units are checked here; the values are checked once, by the model items
 (``conegen.rotor.values``), whose messages carry the file, the table and the key.
 
+Limits: a model file is a regular file (not a device, a FIFO or a folder) of at most
+``MAX_FILE_BYTES``, UTF-8 (a leading byte-order mark is skipped); its arrays and inline
+tables nest at most as deep as Python's TOML reader can follow (about 300 levels); numbers
+lie within double precision; a rotor holds at most ``conegen.rotor.shaft.MAX_ELEMENTS``
+elements; the coefficients of disks, point masses, bearings, seals, unbalances and the
+internal damping are 0 or of magnitude 1e-250 to 1e250 (``conegen.rotor.values``). Names
+(the model's, the materials') and the file's path are shown with their control characters
+escaped.
+
 ``load_rotor(path)`` reads a file, ``rotor_from_dict(data, source)`` a parsed mapping.
 """
 
 from __future__ import annotations
 
+import codecs
 import math
+import os
+import stat
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -81,7 +93,11 @@ from ..units import RPM
 from . import values
 from .model import Bearing, Disk, DistributedUnbalance, PointMass, Rotor, Segment, ShaftMaterial, Support, Unbalance
 
-__all__ = ["load_rotor", "rotor_from_dict", "TOP_LEVEL_KEYS"]
+__all__ = ["load_rotor", "rotor_from_dict", "MAX_FILE_BYTES", "TOP_LEVEL_KEYS"]
+
+MAX_FILE_BYTES = 16 * 2**20
+"""The largest model file read, bytes (16 MiB: a model of the largest rotor, ``MAX_ELEMENTS``
+elements in one table each, takes about 12 MiB)."""
 
 #: The tables a model file may hold.
 TOP_LEVEL_KEYS = ("model", "materials", "shaft", "disk", "point_mass", "bearing", "seal", "support",
@@ -149,7 +165,8 @@ def _materials(source: str, data: Any) -> dict[str, ShaftMaterial]:
         raise ValueError(f"{source}: materials must be a table ([materials.NAME]), got {values.kind(data)}")
     materials = {}
     for name, entry in data.items():
-        table = _Table(f"{source}: [materials.{name}]", entry, ("E", "G", "nu", "rho", "eta_v", "eta_h"))
+        table = _Table(f"{source}: [materials.{values.printable(name)}]", entry,
+                       ("E", "G", "nu", "rho", "eta_v", "eta_h"))
         E, rho = table.required("E"), table.required("rho")
         damping = {key: table.get(key, 0.0) for key in ("eta_v", "eta_h")}
         if table.has("G") == table.has("nu"):
@@ -228,8 +245,14 @@ def _degrees(value: Any) -> Any:
     """An angle in degrees (a number or [left, right]) in radians; other values as they are (the
     model names what is wrong with them)."""
     if isinstance(value, list):
-        return [_degrees(v) for v in value]
-    return math.radians(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else value
+        return [_radians(v) for v in value]
+    return _radians(value)
+
+
+def _radians(value: Any) -> Any:
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(float(value)):
+        return math.radians(value)
+    return value
 
 
 def _items(source: str, data: dict, n_segments: int) -> dict[str, list]:
@@ -265,23 +288,50 @@ def rotor_from_dict(data: dict, source: str = "<dict>") -> Rotor:
         raise ValueError(f"{source}: unknown table {unknown[0]!r} (allowed: {', '.join(TOP_LEVEL_KEYS)})")
     model = _Table(f"{source}: [model]", data.get("model", {}), ("shear", "name"))
     default_name = Path(source).stem if not source.startswith("<") else "rotor"
+    name = model.string("name", default_name)
     materials = _materials(source, data.get("materials"))
     segments = _segments(source, data, materials)
     return Rotor(segments, bearings=_bearings(source, data), shear=model.get("shear", "nodal"),
-                 name=model.get("name", default_name), label=model.where, **_items(source, data, len(segments)))
+                 name=values.printable(name), label=model.where, **_items(source, data, len(segments)))
 
 
 def load_rotor(path: str | Path) -> Rotor:
-    """A ``Rotor`` from a TOML model file (the schema of the module docstring)."""
-    path = Path(path)
-    try:
-        text = path.read_bytes()
-    except OSError as error:
-        raise ValueError(f"{path}: cannot read the model file ({error.strerror or error})") from None
+    """A ``Rotor`` from a TOML model file (the schema and the limits of the module docstring)."""
+    source = values.printable(str(path))
+    text = _read(Path(path), source)
+    if text.startswith(codecs.BOM_UTF8):
+        text = text[len(codecs.BOM_UTF8):]
     try:
         data = tomllib.loads(text.decode("utf-8"))
     except UnicodeDecodeError as error:
-        raise ValueError(f"{path}: not UTF-8 text ({error.reason} at byte {error.start})") from None
+        raise ValueError(f"{source}: not UTF-8 text ({error.reason} at byte {error.start})") from None
     except tomllib.TOMLDecodeError as error:
-        raise ValueError(f"{path}: invalid TOML: {error}") from None
-    return rotor_from_dict(data, source=str(path))
+        raise ValueError(f"{source}: invalid TOML: {error}") from None
+    except RecursionError:
+        raise ValueError(f"{source}: invalid TOML: arrays or inline tables nested too deeply to read") from None
+    return rotor_from_dict(data, source=source)
+
+
+def _read(path: Path, source: str) -> bytes:
+    """The bytes of a regular file of at most ``MAX_FILE_BYTES`` (opened without blocking: a FIFO
+    is refused, not waited on)."""
+    try:
+        descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except OSError as error:
+        raise ValueError(f"{source}: cannot read the model file ({error.strerror or error})") from None
+    try:
+        mode = os.fstat(descriptor).st_mode
+        if not stat.S_ISREG(mode):
+            kind = ("a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode)
+                    else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket")
+            raise ValueError(f"{source}: cannot read the model file: it is {kind}, not a regular file")
+        with os.fdopen(descriptor, "rb", closefd=False) as file:
+            data = file.read(MAX_FILE_BYTES + 1)
+    except OSError as error:
+        raise ValueError(f"{source}: cannot read the model file ({error.strerror or error})") from None
+    finally:
+        os.close(descriptor)
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(f"{source}: the model file is larger than {MAX_FILE_BYTES:,} bytes "
+                         f"(conegen.rotor.model_file.MAX_FILE_BYTES)")
+    return data

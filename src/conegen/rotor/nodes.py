@@ -29,7 +29,7 @@ class Disk:
     def __post_init__(self) -> None:
         object.__setattr__(self, "node", values.node(self.label, self.node))
         for key in ("mass", "polar_inertia", "diametral_inertia"):
-            object.__setattr__(self, key, values.number(self.label, key, getattr(self, key), nonnegative=True))
+            object.__setattr__(self, key, values.coefficient(self.label, key, getattr(self, key), nonnegative=True))
 
 
 @dataclass(frozen=True)
@@ -42,7 +42,7 @@ class PointMass:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "node", values.node(self.label, self.node))
-        object.__setattr__(self, "mass", values.number(self.label, "mass", self.mass, nonnegative=True))
+        object.__setattr__(self, "mass", values.coefficient(self.label, "mass", self.mass, nonnegative=True))
 
 
 @runtime_checkable
@@ -95,6 +95,7 @@ class Bearing:
                 raise ValueError(f"{self.label}: {key} must be 2x2, got shape {array.shape}")
             if not np.isfinite(array).all():
                 raise ValueError(f"{self.label}: {key} must be finite")
+            values.check_magnitudes(self.label, key, array, _coefficient_name(key, table))
             array.setflags(write=False)
             object.__setattr__(self, key, array)
         if self.kind not in ("bearing", "seal"):
@@ -107,6 +108,16 @@ class Bearing:
         def at(table):
             return np.array([[np.interp(speed, self.speeds, table[:, r, c]) for c in range(2)] for r in range(2)])
         return at(self.stiffness), at(self.damping)
+
+
+def _coefficient_name(key: str, table: bool):
+    """The model file's name of an entry of a bearing's ``stiffness`` or ``damping`` (kvw, or
+    cvv[2]: at the third tabulated speed), from its index."""
+    def name(index: tuple[int, ...]) -> str:
+        row, column = index[-2:]
+        term = f"{'kc'[key == 'damping']}{'vw'[row]}{'vw'[column]}"
+        return f"{term}[{index[0]}]" if table else term
+    return name
 
 
 @dataclass(frozen=True)
@@ -142,5 +153,6 @@ class Unbalance:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "node", values.node(self.label, self.node))
-        object.__setattr__(self, "magnitude", values.number(self.label, "magnitude", self.magnitude, nonnegative=True))
+        object.__setattr__(self, "magnitude", values.coefficient(self.label, "magnitude", self.magnitude,
+                                                                 nonnegative=True))
         object.__setattr__(self, "phase", values.number(self.label, "phase", self.phase))

@@ -10,6 +10,10 @@ import numpy as np
 from ..element import InvalidInputType
 from . import values
 
+MAX_ELEMENTS = 200_000
+"""The most elements of a segment, and of a rotor (``Rotor``): assembling takes about 30 kB per
+element (6 GB at the bound), an analysis more."""
+
 
 @dataclass(frozen=True)
 class ShaftMaterial:
@@ -30,7 +34,7 @@ class ShaftMaterial:
         for key in ("E", "G", "rho"):
             object.__setattr__(self, key, values.number(self.label, key, getattr(self, key), positive=True))
         for key in ("eta_v", "eta_h"):
-            object.__setattr__(self, key, values.number(self.label, key, getattr(self, key), nonnegative=True))
+            object.__setattr__(self, key, values.coefficient(self.label, key, getattr(self, key), nonnegative=True))
 
     @classmethod
     def from_nu(cls, name: str, E: float, nu: float, rho: float, *, label: str = "", **damping: float
@@ -79,6 +83,9 @@ class Segment:
         if not isinstance(self.material, ShaftMaterial):
             raise InvalidInputType(f"{owner}: material must be a ShaftMaterial, got {values.kind(self.material)}")
         object.__setattr__(self, "elements", values.integer(owner, "elements", self.elements, minimum=1))
+        if self.elements > MAX_ELEMENTS:
+            raise ValueError(f"{owner}: elements must be at most {MAX_ELEMENTS:,} (conegen.rotor.shaft.MAX_ELEMENTS), "
+                             f"got {values.show(self.elements)}")
         if self.shear_factor is not None:
             object.__setattr__(self, "shear_factor",
                                values.number(owner, "shear_factor", self.shear_factor, positive=True))

@@ -260,9 +260,10 @@ def assemble(rotor: Rotor, *, backend: str = "numpy") -> RotorSystem:
     dofs, element_dofs = _dof_layout(rotor)
     n = len(dofs)
     condensed = rotor.shear == "condensed"
-    m = element_matrices(rotor.cones, rotor.materials, rotor.element_values("axial_load"),
-                         _eccentricities(rotor), backend=backend, condense_shear=condensed,
-                         names=("MT", "MR", "G", "KB", "KS", "KA", "KC", "Qc", "Qs"))
+    with rotor.element_errors_named():
+        m = element_matrices(rotor.cones, rotor.materials, rotor.element_values("axial_load"),
+                             _eccentricities(rotor), backend=backend, condense_shear=condensed,
+                             names=("MT", "MR", "G", "KB", "KS", "KA", "KC", "Qc", "Qs"))
     elastic = m["KB"] + m["KS"]
     eta_v = rotor.element_values("eta_v")[:, None, None]
     eta_h = rotor.element_values("eta_h")[:, None, None]
@@ -295,6 +296,9 @@ def assemble(rotor: Rotor, *, backend: str = "numpy") -> RotorSystem:
         Qs[w] += c
     fixed = {dofs.index(s.node, k) for s in rotor.supports for k in s.fixed}
     free = np.array([i for i in range(n) if i not in fixed], dtype=np.intp)
+    if not free.size:  # condensed shear: only the nodes' DOFs, which supports may all hold
+        raise ValueError(f"{rotor.label}: no free DOF: the supports hold every translation and rotation of every "
+                         f"node, so nothing can move")
     return RotorSystem(rotor, dofs, free, plus(M, extra_m), plus(G, extra_g), _coo(element_dofs, elastic, n),
                        _coo(element_dofs, m["KA"], n), _coo(element_dofs, eta_v * elastic, n),
                        _coo(element_dofs, eta_v * m["KC"], n), _coo(element_dofs, eta_h * elastic, n),
