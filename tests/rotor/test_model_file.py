@@ -7,6 +7,9 @@ from __future__ import annotations
 import csv
 import dataclasses
 import math
+import os
+import threading
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +29,7 @@ from conegen.rotor.model import (
     Support,
     Unbalance,
 )
+from conegen.rotor import model_file
 from conegen.rotor.model_file import load_rotor, rotor_from_dict
 from conegen.units import RPM
 from conegen.rotor.system import assemble
@@ -349,6 +353,29 @@ ERRORS = [
      "missing [[shaft]]: a model needs at least one shaft segment"),
     ("[materials.steel]\n", "[materials]\nsteel = 3\n", "[materials.steel]: must be a table, got integer 3"),
     ("rho = 7810.0\n", "rho = 7810.0 kg\n", "invalid TOML: "),
+    # numbers beyond double precision, and the bounds on elements and node coefficients
+    ("rho = 7810.0\n", f"rho = 1{'0' * 400}\n",
+     "[materials.steel]: rho must be finite (within double precision, 1.8e308), got integer 1000"),
+    (None, f"[[unbalance]]\nnode = 10\nmagnitude = 1e-4\nphase = 1{'0' * 400}\n",
+     "[[unbalance]] 0: phase must be finite (within double precision, 1.8e308), got integer 1000"),
+    ("elements = 20\n", f"elements = {10**9}\n",
+     "[[shaft]] 0: elements must be at most 200,000 (conegen.rotor.shaft.MAX_ELEMENTS), got 1000000000"),
+    ("elements = 20\n", "elements = 150000\n[[shaft]]\nlength = 1.0\nouter_diameter = 0.05\nmaterial = 'steel'\n"
+     "elements = 150000\n", "[model]: the segments hold 300,000 elements; a rotor holds at most 200,000"),
+    (None, "[[disk]]\nnode = 1\nmass = 1e308\npolar_inertia = 0.1\ndiametral_inertia = 0.05\n",
+     "[[disk]] 0: mass must be 0 or of magnitude 1e-250 to 1e+250, got 1e+308"),
+    (None, "[[disk]]\nnode = 1\nmass = 1.0\npolar_inertia = 1e-300\ndiametral_inertia = 0.05\n",
+     "[[disk]] 0: polar_inertia must be 0 or of magnitude 1e-250 to 1e+250, got 1e-300"),
+    (None, "[[point_mass]]\nnode = 1\nmass = 1e251\n", "[[point_mass]] 0: mass must be 0 or of magnitude"),
+    (None, "[[unbalance]]\nnode = 10\nmagnitude = 1e300\n",
+     "[[unbalance]] 0: magnitude must be 0 or of magnitude 1e-250 to 1e+250, got 1e+300"),
+    ("kww = 1e8\n", "kww = 1e8\nkvw = -1e300\n", "[[bearing]] 1: kvw must be 0 or of magnitude 1e-250 to 1e+250, "
+                                              "got -1e+300"),
+    ("k = 1e8\n", "speed_rpm = [0, 1000]\nk = 1e8\ncww = [1.0, 1e308]\n",
+     "[[bearing]] 0: cww[1] must be 0 or of magnitude 1e-250 to 1e+250, got 1e+308"),
+    ("rho = 7810.0\n", "rho = 7810.0\neta_v = 1e300\n", "[materials.steel]: eta_v must be 0 or of magnitude"),
+    # names are shown with their control characters escaped
+    ('[materials.steel]\n', '[materials."st\\u001b[2Jeel"]\ncolour = 1\n', "[materials.st\\x1b[2Jeel]: unknown key"),
 ]
 
 
@@ -383,6 +410,167 @@ def test_a_missing_or_binary_file(tmp_path):
     binary.write_bytes(b"\xff\xfe\x00")
     with pytest.raises(ValueError, match=r"binary\.toml: not UTF-8 text"):
         load_rotor(binary)
+
+
+def test_a_byte_order_mark_is_skipped(tmp_path):
+    plain = load_rotor(write(tmp_path, BASE, "plain.toml"))
+    marked = tmp_path / "marked.toml"
+    marked.write_bytes(b"\xef\xbb\xbf" + BASE.encode())
+    assert fields(load_rotor(marked)) == {**fields(plain), "name": "marked"}
+
+
+def test_arrays_nested_too_deeply_name_the_file(tmp_path):
+    for value in ("[" * 500 + "]" * 500, "{a = " * 500 + "1" + "}" * 500):
+        path = write(tmp_path, BASE + f"\n[model]\nname = {value}\n")
+        with pytest.raises(ValueError, match=r"rotor\.toml: invalid TOML: arrays or inline tables nested too deeply"):
+            load_rotor(path)
+
+
+def test_only_a_regular_file_of_bounded_size_is_read(tmp_path, monkeypatch):
+    """A device or a folder is refused before reading; a FIFO is refused, not waited on (the
+    reading thread is released by a writer if it blocks); a file over MAX_FILE_BYTES is refused."""
+    for path, kind in (("/dev/zero", "a device"), (tmp_path, "a folder")):
+        with pytest.raises(ValueError, match=f"cannot read the model file: it is {kind}, not a regular file"):
+            load_rotor(path)
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    outcome = []
+
+    def read():
+        try:
+            load_rotor(fifo)
+        except ValueError as error:
+            outcome.append(str(error))
+
+    reader = threading.Thread(target=read)
+    reader.start()
+    reader.join(timeout=20)
+    blocked = reader.is_alive()
+    if blocked:  # the code before the fix: open() waits for a writer
+        with open(fifo, "wb"):
+            pass
+        reader.join()
+    assert not blocked and outcome == [f"{fifo}: cannot read the model file: it is a FIFO, not a regular file"]
+    monkeypatch.setattr(model_file, "MAX_FILE_BYTES", len(BASE))
+    assert load_rotor(write(tmp_path, BASE)).n_nodes == 21
+    with pytest.raises(ValueError, match=r"rotor\.toml: the model file is larger than \d+ bytes"):
+        load_rotor(write(tmp_path, BASE + "#"))
+
+
+def test_the_model_name_and_the_file_name_are_escaped(tmp_path):
+    path = write(tmp_path, BASE + '[model]\nname = "red \\u001b[31m\\u0007 shaft"\n', "\x1b[2J.toml")
+    rotor = load_rotor(path)
+    assert rotor.name == "red \\x1b[31m\\x07 shaft"
+    with pytest.raises(ValueError) as caught:
+        load_rotor(write(tmp_path, BASE.replace("k = 1e8", "k = -1e8 kg"), "\x1b[2J.toml"))
+    assert "\x1b" not in str(caught.value) and str(caught.value).startswith(f"{tmp_path}/\\x1b[2J.toml: invalid TOML")
+
+
+# (replaced in BASE, by this): the message after "FILE: " of the element layer's range check,
+# raised when the model is assembled; it names the table and the key, not Material.E or an element.
+RANGE_ERRORS = [
+    ("E = 2.11e11\n", "E = 1e308\n", "[materials.steel]: E = 1e+308 is out of range: the element bending stiffness "
+                                     "matrix would overflow double precision"),
+    ("rho = 7810.0\n", "rho = 1e-300\n", "[materials.steel]: rho = 1e-300 is out of range: "),
+    ("length = 1.0\n", "length = 1e308\n", "[[shaft]] 0: length = 1e+308 (element length 5e+306) is out of range: "),
+    ("outer_diameter = 0.05\n", "outer_diameter = [0.05, 1e200]\n",
+     "[[shaft]] 0: outer_diameter = [0.05, 1e+200] is out of range: "),
+    ("elements = 20\n", "elements = 20\nshear_factor = 1e300\n", "[[shaft]] 0: shear_factor = 1e+300 is out of range: "),
+    ("elements = 20\n", "elements = 20\naxial_load = -1e308\n", "[[shaft]] 0: axial_load = -1e+308 is out of range: "),
+    ("[[bearing]]\nnode = 0\n", "[[distributed_unbalance]]\nshaft = 1\neccentricity = [0, 1e300]\n"
+                                "[[bearing]]\nnode = 0\n", "[[distributed_unbalance]] 0: eccentricity = [0.0, 1e+300] "
+                                                           "is out of range: "),
+]
+
+
+@pytest.mark.parametrize("old, new, message", RANGE_ERRORS, ids=[e[2][:40] for e in RANGE_ERRORS])
+def test_range_errors_name_the_file_the_table_and_the_key(tmp_path, old, new, message):
+    text = BASE.replace("[[bearing]]\nnode = 0\n", "[[shaft]]\nlength = 0.5\nouter_diameter = 0.04\n"
+                        "material = 'steel'\nelements = 3\n[[bearing]]\nnode = 0\n", 1)
+    assert old in text
+    path = write(tmp_path, text.replace(old, new, 1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # and no RuntimeWarning on the way
+        with pytest.raises(ValueError) as caught:
+            assemble(load_rotor(path))
+    assert str(caught.value).startswith(f"{path}: {message}"), str(caught.value)
+
+
+@pytest.mark.parametrize("shear", ["condensed", "nodal"])
+def test_a_rotor_held_everywhere(tmp_path, shear):
+    """Condensed: no free DOF is an error naming the model; nodal: the shear coordinates stay free."""
+    clamps = "".join(f"[[support]]\nnode = {n}\nfixed = ['v', 'w', 'B', 'Gamma']\n" for n in range(21))
+    path = write(tmp_path, BASE + f"[model]\nshear = '{shear}'\n" + clamps)
+    if shear == "nodal":
+        assert assemble(load_rotor(path)).free.size == 21 * 4 - 4
+        return
+    with pytest.raises(ValueError, match=r"^.*rotor\.toml: \[model\]: no free DOF: the supports hold every "
+                                         r"translation and rotation of every node"):
+        assemble(load_rotor(path))
+
+
+def _shear_breaks_by_definition(rotor: Rotor) -> set[int]:
+    """``Rotor.shear_breaks`` as its docstring defines it, segment joint by segment joint."""
+    breaks = {item.node for item in (*rotor.disks, *rotor.bearings, *rotor.point_masses, *rotor.supports)}
+    node = 0
+    for left, right in zip(rotor.segments[:-1], rotor.segments[1:]):
+        node += left.elements
+        same = (left.material, left.outer_diameter[1], left.inner_diameter[1], left.shear_factor, left.axial_load)
+        if same != (right.material, right.outer_diameter[0], right.inner_diameter[0], right.shear_factor,
+                    right.axial_load):
+            breaks.add(node)
+    return {b for b in breaks if 0 < b < rotor.n_nodes - 1}
+
+
+def _random_rotor(rng: np.random.Generator, n_segments: int) -> Rotor:
+    steels = [ShaftMaterial("steel", 2.1e11, 8.0e10, 7800.0), ShaftMaterial("alloy", 1.1e11, 4.2e10, 4400.0)]
+    diameters = rng.choice([0.04, 0.05], size=(n_segments, 2))
+    segments = [Segment(0.1, tuple(diameters[i]), 0.0, steels[rng.integers(2)], int(rng.integers(1, 4)),
+                        rng.choice([None, 0.8]), float(rng.choice([0.0, 100.0]))) for i in range(n_segments)]
+    n_nodes = sum(s.elements for s in segments) + 1
+    nodes = rng.integers(0, n_nodes, size=4)
+    return Rotor(segments, disks=[Disk(int(nodes[0]), 1.0, 0.01, 0.005)], point_masses=[PointMass(int(nodes[1]), 0.5)],
+                 bearings=[Bearing(int(nodes[2]), np.eye(2) * 1e7, np.zeros((2, 2)))],
+                 supports=[Support(int(nodes[3]), ("v", "w"))])
+
+
+def test_shear_breaks_equal_their_definition_on_random_rotors():
+    rng = np.random.default_rng(15)
+    for _ in range(200):
+        rotor = _random_rotor(rng, int(rng.integers(1, 12)))
+        assert rotor.shear_breaks == _shear_breaks_by_definition(rotor)
+
+
+class _CountingSegment(Segment):
+    """A Segment that counts the reads of its ``elements`` (a measure of the work done per segment)."""
+
+    reads = 0
+
+    def __getattribute__(self, name):
+        if name == "elements":
+            type(self).reads += 1
+        return super().__getattribute__(name)
+
+
+def test_shear_breaks_take_linear_work_and_100000_segments_assemble():
+    """The reads of the segments' element counts to find the breaks grow linearly with the number of
+    segments (they grew as its square: 373 s to assemble 100,000 segments); 100,000 segments of
+    alternating diameter (a break at every joint) then assemble."""
+    steel = ShaftMaterial("steel", 2.1e11, 8.0e10, 7800.0)
+
+    def rotor(n: int, cls=Segment) -> Rotor:
+        segments = [cls(1.0 / n, 0.05 + 0.01 * (i % 2), 0.0, steel, 1) for i in range(n)]
+        return Rotor(segments, supports=[Support(0, ("v", "w")), Support(n, ("v", "w"))], shear="condensed")
+
+    reads = []
+    for n in (500, 1000):
+        model = rotor(n, _CountingSegment)
+        _CountingSegment.reads = 0
+        assert len(model.shear_breaks) == n - 1
+        reads.append(_CountingSegment.reads)
+    assert reads[1] <= 2 * reads[0] + 10, reads
+    system = assemble(rotor(100_000))
+    assert len(system.rotor.shear_breaks) == 99_999 and system.free.size == 4 * 100_001 - 4
 
 
 def test_the_base_model_is_valid(tmp_path):

@@ -250,8 +250,11 @@ def _degrees(value: Any) -> Any:
 
 
 def _radians(value: Any) -> Any:
-    if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(float(value)):
-        return math.radians(value)
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        try:
+            return math.radians(value)
+        except OverflowError:  # an integer beyond double precision: the model names it
+            return value
     return value
 
 
