@@ -300,8 +300,81 @@ def test_bad_command_line_values_are_one_line_exit_2(tmp_path, capsys):
             (("campbell", PINNED, "--speeds", "0:1000:x"), "START:STOP:COUNT"),
             (("campbell", PINNED, "--speeds", "0:1000:2", "--modes", "0"), "must be >= 1"),
             (("modes", PINNED, "--speed", "fast"), "not a number"),
+            (("campbell", PINNED, "--speeds", "0:1:100000000000000"),
+             "argument --speeds: COUNT must be at most 100,000 (each speed is one solve of the model)"),
+            (("campbell", PINNED, "--speeds", "-1e9:0:3"), "argument --speeds: -1e9:0:3: must be at most 1e+08 "
+                                                          "rev/min in magnitude (conegen.units.MAX_SPEED_RPM), got START"),
+            (("stability", PINNED, "--speeds", "-1e400:0:3"), "argument --speeds: -1e400:0:3: must be finite, got START"),
+            (("modes", PINNED, "--speed", "1e300"), "argument --speed: must be at most 1e+08 in magnitude"),
+            (("static", PINNED, "--gravity-v", "-1e300"), "argument --gravity-v: must be at most 1e+08 in magnitude"),
+            (("campbell", PINNED, "--speeds", "0:1000:2", "--order", "1e200"), "argument --order: must be at most"),
             (("export", PINNED, "--out", str(tmp_path), "--format", "csv"), "invalid choice")]:
         assert_one_line_error(in_process(capsys, *args), fragment)
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (("campbell", PINNED, "--speeds", "-x:100:3"), "argument --speeds: expected START:STOP:COUNT (numbers, COUNT an "
+                                                   "integer), got '-x:100:3'"),
+    (("campbell", PINNED, "--speeds", "-100:-200:3"), "argument --speeds: -100:-200:3: must be strictly increasing"),
+    (("modes", PINNED, "--speed", "0", "--modes", "-1"), "argument --modes: must be >= 1: '-1'"),
+    (("unbalance", PINNED, "--speeds", "0:1:2", "--node", "-1"), "--node -1: out of range (0..20)"),
+    (("modes", PINNED, "--speed", "--json"), "argument --speed: expected one argument"),  # an option: not a value
+])
+def test_a_value_starting_with_a_dash_gets_its_own_message(capsys, args, fragment):
+    """A value after an option is the option's, whatever it starts with (argparse said "expected one
+    argument" of '-x:100:3' or '-1'), unless it is itself an option."""
+    assert_one_line_error(in_process(capsys, *args), fragment)
+
+
+@pytest.mark.parametrize("error, fragment", [
+    (RecursionError("maximum recursion depth exceeded"), "pinned_shaft.toml: nested too deeply to process"),
+    (OverflowError("int too large to convert to float"), "pinned_shaft.toml: a value beyond the range of double"),
+    (MemoryError("Unable to allocate 728. TiB"), "pinned_shaft.toml: not enough memory for the model or the request"),
+    (OSError(28, "No space left on device"), "pinned_shaft.toml: No space left on device"),
+    (PermissionError(13, "Permission denied", "/tmp/out.npz"), "/tmp/out.npz: Permission denied"),
+])
+def test_errors_of_the_machine_s_limits_are_one_line_exit_2_naming_the_file(capsys, monkeypatch, error, fragment):
+    from conegen import analysis
+
+    def failing(*args, **kwargs):
+        raise error
+
+    monkeypatch.setattr(analysis, "modes", failing)
+    result = in_process(capsys, "modes", PINNED, "--speed", "1000")
+    assert_one_line_error(result, "conegen modes: ", fragment)
+    assert "failed" not in result.stderr
+
+
+def test_control_characters_never_reach_the_terminal(tmp_path, capsys):
+    """A model's name with a terminal escape is printed escaped; a message with one too."""
+    text = Path(PINNED).read_text().replace('name = "pinned uniform shaft"', 'name = "\\u001b[2Jpinned"')
+    path = tmp_path / "escape.toml"
+    path.write_text(text)
+    result = in_process(capsys, "modes", str(path), "--speed", "0", "--modes", "2")
+    assert result.returncode == 0 and "\x1b" not in result.stdout and result.stdout.startswith("\\x1b[2Jpinned: ")
+    path.write_text(text.replace("rho = 7810.0", 'rho = "\\u001b[31m"'))
+    result = in_process(capsys, "modes", str(path), "--speed", "0")
+    assert_one_line_error(result, "rho must be a number, got string '\\x1b[31m'")
+    assert "\x1b" not in result.stderr
+    result = in_process(capsys, "modes", str(path), "--speed", "\x1b[31m")
+    assert_one_line_error(result, "not a number: '\\x1b[31m'")
+    assert "\x1b" not in result.stderr
+
+
+def test_a_huge_model_file_value_is_one_line_exit_2(tmp_path, capsys):
+    """Nesting too deep, an integer beyond double precision, 10**9 elements: one line naming the file."""
+    text = Path(PINNED).read_text()
+    for name, changed, fragment in [
+            ("deep.toml", text + "\n[[point_mass]]\nnode = " + "[" * 500 + "]" * 500 + "\n",
+             "deep.toml: invalid TOML: arrays or inline tables nested too deeply"),
+            ("big.toml", text.replace("rho = 7810.0", f"rho = {10**400}"), "big.toml: [materials.steel]: rho must be "
+                                                                            "finite"),
+            ("many.toml", text.replace("elements = 20", f"elements = {10**9}"), "many.toml: [[shaft]] 0: elements must "
+                                                                                 "be at most 200,000")]:
+        path = tmp_path / name
+        path.write_text(changed)
+        assert_one_line_error(in_process(capsys, "modes", str(path), "--speed", "0"), str(path))
+        assert_one_line_error(in_process(capsys, "modes", str(path), "--speed", "0"), fragment)
 
 
 def test_negative_numbers_on_the_command_line(capsys):

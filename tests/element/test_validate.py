@@ -12,6 +12,7 @@ import pytest
 from conegen import (Cone, Material, element_equations, element_matrices,
                      iter_element_matrices)
 from conegen.element import ALL_NAMES, MATRIX_NAMES, VECTOR_NAMES, ElementEquations, InvalidInputType
+from conegen.element.validate import InvalidValue
 from conegen.element.kernels import evaluate
 from conegen.element.matrices import _prepare
 
@@ -187,6 +188,29 @@ def test_material_load_and_eccentricity_out_of_range(kwargs, field):
     material = steel(**kwargs.pop("material", {}))
     with pytest.raises(ValueError, match=rf"{field}: out of range"):
         no_warnings(lambda: element_matrices(Cone(**GOOD_CONE), material, **kwargs))
+
+
+@pytest.mark.parametrize("shear_factor, G, direction", [(1e300, 8.1e10, "overflow"), (1e-300, 1e-20, "underflow")])
+def test_a_shear_stiffness_beyond_double_precision_is_an_error_without_warnings(shear_factor, G, direction):
+    """G k out of double precision (G and k each inside it): the range check names the shear factor,
+    and no RuntimeWarning (overflow in multiply) leaks on the way."""
+    material = steel(shear_factor=shear_factor, G=G)
+    with pytest.raises(ValueError, match=rf"Material\.shear_factor: out of range .* would {direction}"):
+        no_warnings(lambda: element_matrices(Cone(**GOOD_CONE), material))
+
+
+@pytest.mark.parametrize("make, field, element, reason", [
+    (lambda: element_matrices(batch(5, Ri=(3, 1e120), Rj=(3, 1e120)), steel()), "Cone.Ri", 3, "would overflow"),
+    (lambda: element_matrices(Cone(**GOOD_CONE), steel(E=1e306)), "Material.E", 0, "would overflow"),
+    (lambda: Cone(**{**GOOD_CONE, "length": [0.1, -0.1]}), "Cone.length", 1, "must be > 0"),
+])
+def test_a_rejected_value_names_its_field_and_element_as_attributes(make, field, element, reason):
+    """InvalidValue (a ValueError) holds the field, the element and the reason: the rotor layer
+    names them as a model file does (the table and the key)."""
+    with pytest.raises(InvalidValue) as caught:
+        make()
+    assert (caught.value.field, caught.value.element) == (field, element) and reason in caught.value.reason
+    assert str(caught.value).startswith(f"{field}: ")
 
 
 def test_zero_load_and_eccentricity_are_exact_not_underflow():
