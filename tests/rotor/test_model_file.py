@@ -466,34 +466,36 @@ def test_the_model_name_and_the_file_name_are_escaped(tmp_path):
     assert "\x1b" not in str(caught.value) and str(caught.value).startswith(f"{tmp_path}/\\x1b[2J.toml: invalid TOML")
 
 
-# (replaced in BASE, by this): the message after "FILE: " of the element layer's range check,
-# raised when the model is assembled; it names the table and the key, not Material.E or an element.
-RANGE_ERRORS = [
-    ("E = 2.11e11\n", "E = 1e308\n", "[materials.steel]: E = 1e+308 is out of range: the element bending stiffness "
-                                     "matrix would overflow double precision"),
-    ("rho = 7810.0\n", "rho = 1e-300\n", "[materials.steel]: rho = 1e-300 is out of range: "),
-    ("length = 1.0\n", "length = 1e308\n", "[[shaft]] 0: length = 1e+308 (element length 5e+306) is out of range: "),
-    ("outer_diameter = 0.05\n", "outer_diameter = [0.05, 1e200]\n",
-     "[[shaft]] 0: outer_diameter = [0.05, 1e+200] is out of range: "),
-    ("elements = 20\n", "elements = 20\nshear_factor = 1e300\n", "[[shaft]] 0: shear_factor = 1e+300 is out of range: "),
-    ("elements = 20\n", "elements = 20\naxial_load = -1e308\n", "[[shaft]] 0: axial_load = -1e+308 is out of range: "),
-    ("[[bearing]]\nnode = 0\n", "[[distributed_unbalance]]\nshaft = 1\neccentricity = [0, 1e300]\n"
-                                "[[bearing]]\nnode = 0\n", "[[distributed_unbalance]] 0: eccentricity = [0.0, 1e+300] "
-                                                           "is out of range: "),
-]
+# A model whose every key below stands on a line of its own (the first of its name is replaced).
+RANGE_BASE = BASE.replace("elements = 20\n", "elements = 20\nshear_factor = 0.85\naxial_load = 0.0\n", 1).replace(
+    "[[bearing]]\nnode = 0\n", "[[shaft]]\nlength = 0.5\nouter_diameter = 0.04\nmaterial = 'steel'\nelements = 3\n"
+    "[[distributed_unbalance]]\nshaft = 1\neccentricity = 1e-5\n[[bearing]]\nnode = 0\n", 1)
+
+# The line, and the message after "FILE: " of the element layer's range check, raised when the
+# model is assembled: it names the table and the key, not Material.E and an element.
+RANGE_ERRORS = {
+    "E = 1e308": "[materials.steel]: E = 1e+308 is out of range: the element bending stiffness matrix would "
+                 "overflow double precision",
+    "rho = 1e-300": "[materials.steel]: rho = 1e-300 is out of range: ",
+    "length = 1e308": "[[shaft]] 0: length = 1e+308 (element length 5e+306) is out of range: ",
+    "outer_diameter = [0.05, 1e200]": "[[shaft]] 0: outer_diameter = [0.05, 1e+200] is out of range: ",
+    "shear_factor = 1e300": "[[shaft]] 0: shear_factor = 1e+300 is out of range: ",
+    "axial_load = -1e308": "[[shaft]] 0: axial_load = -1e+308 is out of range: ",
+    "eccentricity = [0, 1e300]": "[[distributed_unbalance]] 0: eccentricity = [0.0, 1e+300] is out of range: ",
+}
 
 
-@pytest.mark.parametrize("old, new, message", RANGE_ERRORS, ids=[e[2][:40] for e in RANGE_ERRORS])
-def test_range_errors_name_the_file_the_table_and_the_key(tmp_path, old, new, message):
-    text = BASE.replace("[[bearing]]\nnode = 0\n", "[[shaft]]\nlength = 0.5\nouter_diameter = 0.04\n"
-                        "material = 'steel'\nelements = 3\n[[bearing]]\nnode = 0\n", 1)
-    assert old in text
-    path = write(tmp_path, text.replace(old, new, 1))
+@pytest.mark.parametrize("line", RANGE_ERRORS)
+def test_range_errors_name_the_file_the_table_and_the_key(tmp_path, line):
+    key = line.split(" = ")[0]
+    old = next(row for row in RANGE_BASE.splitlines() if row.startswith(f"{key} = "))
+    path = write(tmp_path, RANGE_BASE.replace(old, line, 1))
+    assert assemble(load_rotor(write(tmp_path, RANGE_BASE, "valid.toml"))).n_dofs
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # and no RuntimeWarning on the way
         with pytest.raises(ValueError) as caught:
             assemble(load_rotor(path))
-    assert str(caught.value).startswith(f"{path}: {message}"), str(caught.value)
+    assert str(caught.value).startswith(f"{path}: {RANGE_ERRORS[line]}"), str(caught.value)
 
 
 @pytest.mark.parametrize("shear", ["condensed", "nodal"])
