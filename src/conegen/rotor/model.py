@@ -28,7 +28,8 @@ from ..element import Cone, Material
 from ..element.validate import InvalidValue
 from . import values
 from .nodes import NODE_DOFS, Bearing, BearingLaw, Disk, PointMass, Support, Unbalance
-from .shaft import MAX_ELEMENTS, Segment, ShaftMaterial, hollow_circle_shear_factor
+from .shaft import (MAX_ELEMENTS, Segment, ShaftMaterial, element_radii, element_shear_factors,
+                    hollow_circle_shear_factor)
 
 __all__ = ["NODE_DOFS", "Bearing", "BearingLaw", "Disk", "DistributedUnbalance", "PointMass",
            "Rotor", "Segment", "ShaftMaterial", "ShearForm", "Support", "Unbalance", "hollow_circle_shear_factor"]
@@ -120,9 +121,8 @@ class Rotor:
     @cached_property
     def cones(self) -> Cone:
         """Every element of the shaft as one ``Cone`` (validated once, as the element layer does)."""
-        parts = [s.radii() for s in self.segments]
         with self.element_errors_named():
-            return Cone(*(np.concatenate(column) for column in zip(*parts)))
+            return Cone(*element_radii(self.segments))
 
     @cached_property
     def materials(self) -> Material:
@@ -131,7 +131,7 @@ class Rotor:
         with self.element_errors_named():
             return Material(*(np.repeat([getattr(s.material, key) for s in self.segments], counts)
                               for key in ("E", "G", "rho")),
-                            np.concatenate([s.shear_factors() for s in self.segments]))
+                            element_shear_factors(self.segments))
 
     @contextmanager
     def element_errors_named(self) -> Iterator[None]:

@@ -3,6 +3,7 @@ into equal elements, and Cowper's shear factor of a hollow circle."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -99,16 +100,56 @@ class Segment:
 
     def radii(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The segment's elements as (ri, Ri, rj, Rj, length) arrays (radii linear along the
-        segment): what ``Rotor.cones`` concatenates into one ``Cone``."""
-        xi = np.linspace(0.0, 1.0, self.elements + 1)
-        outer = (self.outer_diameter[0] + (self.outer_diameter[1] - self.outer_diameter[0]) * xi) / 2
-        inner = (self.inner_diameter[0] + (self.inner_diameter[1] - self.inner_diameter[0]) * xi) / 2
-        return inner[:-1], outer[:-1], inner[1:], outer[1:], np.full(self.elements, self.length / self.elements)
+        segment): ``element_radii`` of this segment alone."""
+        return element_radii((self,))
 
     def shear_factors(self) -> np.ndarray:
-        if self.shear_factor is not None:
-            return np.full(self.elements, self.shear_factor)
-        xi = (np.arange(self.elements) + 0.5) / self.elements
-        outer = self.outer_diameter[0] + (self.outer_diameter[1] - self.outer_diameter[0]) * xi
-        inner = self.inner_diameter[0] + (self.inner_diameter[1] - self.inner_diameter[0]) * xi
-        return hollow_circle_shear_factor(self.material.nu, np.where(outer > 0, inner / np.where(outer > 0, outer, 1), 0))
+        """Each element's shear factor: ``element_shear_factors`` of this segment alone."""
+        return element_shear_factors((self,))
+
+
+def _element_positions(segments: Sequence[Segment]) -> tuple[np.ndarray, np.ndarray]:
+    """(segment of each element, the element's index in its segment), for every element of the
+    segments in order."""
+    counts = np.array([s.elements for s in segments], dtype=np.intp)
+    owner = np.repeat(np.arange(len(segments)), counts)
+    return owner, np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+
+
+def _per_element(segments: Sequence[Segment], owner: np.ndarray, value) -> np.ndarray:
+    return np.array([value(s) for s in segments], dtype=float)[owner]
+
+
+def element_radii(segments: Sequence[Segment]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Every element of the segments, in order, as (ri, Ri, rj, Rj, length) arrays: each
+    segment's diameters linear along it, its ends at xi = k / elements (k = 0..elements, the last
+    exactly 1), its elements of equal length."""
+    owner, k = _element_positions(segments)
+    count = _per_element(segments, owner, lambda s: s.elements)
+    step = 1.0 / count
+    left, right = k * step, np.where(k + 1 == count, 1.0, (k + 1) * step)
+
+    def radius(key: str, xi: np.ndarray) -> np.ndarray:
+        start, stop = (_per_element(segments, owner, lambda s, end=end: getattr(s, key)[end]) for end in (0, 1))
+        return (start + (stop - start) * xi) / 2
+
+    lengths = _per_element(segments, owner, lambda s: s.length / s.elements)
+    return (radius("inner_diameter", left), radius("outer_diameter", left), radius("inner_diameter", right),
+            radius("outer_diameter", right), lengths)
+
+
+def element_shear_factors(segments: Sequence[Segment]) -> np.ndarray:
+    """Every element's shear factor, in order: its segment's, or (None) Cowper's formula
+    (``hollow_circle_shear_factor``) at the element's mid-length."""
+    owner, k = _element_positions(segments)
+    xi = (k + 0.5) / _per_element(segments, owner, lambda s: s.elements)
+
+    def diameter(key: str) -> np.ndarray:
+        start, stop = (_per_element(segments, owner, lambda s, end=end: getattr(s, key)[end]) for end in (0, 1))
+        return start + (stop - start) * xi
+
+    outer, inner = diameter("outer_diameter"), diameter("inner_diameter")
+    nu = _per_element(segments, owner, lambda s: s.material.nu)
+    cowper = hollow_circle_shear_factor(nu, np.where(outer > 0, inner / np.where(outer > 0, outer, 1), 0))
+    given = _per_element(segments, owner, lambda s: np.nan if s.shear_factor is None else s.shear_factor)
+    return np.where(np.isnan(given), cowper, given)
