@@ -358,6 +358,8 @@ ERRORS = [
      "[materials.steel]: rho must be finite (within double precision, 1.8e308), got integer 1000"),
     (None, f"[[unbalance]]\nnode = 10\nmagnitude = 1e-4\nphase = 1{'0' * 400}\n",
      "[[unbalance]] 0: phase must be finite (within double precision, 1.8e308), got integer 1000"),
+    ("node = 20\n", f"node = {10**400}\n", f"[[bearing]] 1: node {str(10**400)[:57]}... is out of range (0..20)"),
+    ("elements = 20\n", f"elements = -{10**400}\n", f"[[shaft]] 0: elements must be >= 1, got -{str(10**400)[:56]}..."),
     ("elements = 20\n", f"elements = {10**9}\n",
      "[[shaft]] 0: elements must be at most 200,000 (conegen.rotor.shaft.MAX_ELEMENTS), got 1000000000"),
     ("elements = 20\n", "elements = 150000\n[[shaft]]\nlength = 1.0\nouter_diameter = 0.05\nmaterial = 'steel'\n"

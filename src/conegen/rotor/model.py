@@ -84,10 +84,10 @@ class Rotor:
         nodes = self.n_nodes
         for item in (*self.disks, *self.bearings, *self.point_masses, *self.supports, *self.unbalances):
             if not 0 <= item.node < nodes:
-                raise ValueError(f"{item.label}: node {item.node} is out of range (0..{nodes - 1})")
+                raise ValueError(f"{item.label}: node {values.show(item.node)} is out of range (0..{nodes - 1})")
         for item in self.distributed_unbalances:
             if not 0 <= item.segment < len(self.segments):
-                raise ValueError(f"{item.label}: segment {item.segment} is out of range "
+                raise ValueError(f"{item.label}: segment {values.show(item.segment)} is out of range "
                                  f"(0..{len(self.segments) - 1})")
 
     @cached_property

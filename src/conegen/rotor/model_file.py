@@ -274,8 +274,8 @@ def _items(source: str, data: dict, n_segments: int) -> dict[str, list]:
     for table in _tables(source, data, "distributed_unbalance", ("shaft", "eccentricity", "phase")):
         segment = values.integer(table.where, "shaft", table.required("shaft"), minimum=0)
         if segment >= n_segments:  # a reference to a [[shaft]] table, resolved here as material names are
-            raise table.error("shaft", f"{segment} is out of range: there are {n_segments} [[shaft]] tables "
-                                       f"(0..{n_segments - 1})")
+            raise table.error("shaft", f"{values.show(segment)} is out of range: there are {n_segments} [[shaft]] "
+                                       f"tables (0..{n_segments - 1})")
         out["distributed_unbalances"].append(DistributedUnbalance(
             segment, table.required("eccentricity"), _degrees(table.get("phase", 0.0)), label=table.where))
     return out

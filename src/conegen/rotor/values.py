@@ -101,7 +101,7 @@ def integer(owner: str, key: str, value: Any, *, minimum: int | None = None) -> 
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise InvalidInputType(f"{owner}: {key} must be an integer, got {kind(value)} {show(value)}")
     if minimum is not None and value < minimum:
-        raise ValueError(f"{owner}: {key} must be >= {minimum}, got {int(value)!r}")
+        raise ValueError(f"{owner}: {key} must be >= {minimum}, got {show(int(value))}")
     return int(value)
 
 
