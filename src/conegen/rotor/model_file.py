@@ -66,9 +66,9 @@ their types and units are checked here; the values are checked once, by the mode
 (``conegen.rotor.values``), whose messages carry the file, the table and the key.
 
 Limits: a model file is a regular file (not a device, a FIFO or a folder) of at most
-``MAX_FILE_BYTES``, UTF-8 (a leading byte-order mark is skipped); its arrays and inline
-tables nest at most as deep as Python's TOML reader can follow (about 300 levels); numbers
-lie within double precision; a rotor holds at most ``conegen.rotor.shaft.MAX_ELEMENTS``
+``MAX_FILE_BYTES``, UTF-8 (a leading byte-order mark is skipped); arrays and inline tables
+nested deeper than Python's TOML reader follows (some hundreds of levels, by the recursion
+limit) are invalid TOML; numbers lie within double precision; a rotor holds at most ``conegen.rotor.shaft.MAX_ELEMENTS``
 elements; the coefficients of disks, point masses, bearings, seals, unbalances and the
 internal damping are 0 or of magnitude 1e-250 to 1e250 (``conegen.rotor.values``). Names
 (the model's, the materials') and the file's path are shown with their control characters
