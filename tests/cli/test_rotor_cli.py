@@ -330,7 +330,7 @@ def test_a_value_starting_with_a_dash_gets_its_own_message(capsys, args, fragmen
     (RecursionError("maximum recursion depth exceeded"), "pinned_shaft.toml: nested too deeply to process"),
     (OverflowError("int too large to convert to float"), "pinned_shaft.toml: a value beyond the range of double"),
     (MemoryError("Unable to allocate 728. TiB"), "pinned_shaft.toml: not enough memory for the model or the request"),
-    (OSError(28, "No space left on device"), "pinned_shaft.toml: No space left on device"),
+    (OSError(28, "No space left on device"), "pinned_shaft.toml, x.png: No space left on device"),
     (PermissionError(13, "Permission denied", "/tmp/out.npz"), "/tmp/out.npz: Permission denied"),
 ])
 def test_errors_of_the_machine_s_limits_are_one_line_exit_2_naming_the_file(capsys, monkeypatch, error, fragment):
@@ -340,9 +340,9 @@ def test_errors_of_the_machine_s_limits_are_one_line_exit_2_naming_the_file(caps
         raise error
 
     monkeypatch.setattr(analysis, "modes", failing)
-    result = in_process(capsys, "modes", PINNED, "--speed", "1000")
+    result = in_process(capsys, "modes", PINNED, "--speed", "1000", "--plot", "x.png")
     assert_one_line_error(result, "conegen modes: ", fragment)
-    assert "failed" not in result.stderr
+    assert "failed" not in result.stderr and not Path("x.png").exists()
 
 
 def test_control_characters_never_reach_the_terminal(tmp_path, capsys):

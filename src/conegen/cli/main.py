@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from pathlib import Path
 
 from .. import __version__
 from ..element import BackendUnavailable
@@ -52,8 +53,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"conegen {args.command}: {_one_line(error)}", file=sys.stderr)
         return 2
     except (OSError, RecursionError, OverflowError, MemoryError) as error:
-        print(f"conegen {args.command}: {_one_line(_beyond_limits(error, getattr(args, 'model', None)))}",
-              file=sys.stderr)
+        print(f"conegen {args.command}: {_one_line(_beyond_limits(error, args))}", file=sys.stderr)
         return 2
     except Exception as error:  # a failed computation: one line, no traceback (unless asked for)
         if os.environ.get("CONEGEN_DEBUG"):
@@ -62,14 +62,17 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
-def _beyond_limits(error: BaseException, model: object) -> str:
+def _beyond_limits(error: BaseException, args: argparse.Namespace) -> str:
     """The message of an error of the machine's limits (a file, memory, recursion, the range of
-    double precision), naming the file: the error's own, else the command's model file."""
+    double precision), naming the file: the error's own, else the command's model file (an
+    OSError without a file: every file the command names)."""
     if isinstance(error, OSError) and error.filename is not None:
         return f"{error.filename}: {error.strerror or error}"
-    where = f"{model}: " if model is not None else ""
+    files = ", ".join(str(value) for value in vars(args).values() if isinstance(value, Path))
     if isinstance(error, OSError):
-        return f"{where}{error.strerror or error}"
+        return f"{files}: {error.strerror or error}" if files else str(error)
+    model = getattr(args, "model", None)
+    where = f"{model}: " if model is not None else f"{files}: " if files else ""
     if isinstance(error, MemoryError):
         return f"{where}not enough memory for the model or the request ({_one_line(error)})"
     if isinstance(error, RecursionError):
