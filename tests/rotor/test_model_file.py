@@ -463,6 +463,9 @@ def test_the_model_name_and_the_file_name_are_escaped(tmp_path):
     path = write(tmp_path, BASE + '[model]\nname = "red \\u001b[31m\\u0007 shaft"\n', "\x1b[2J.toml")
     rotor = load_rotor(path)
     assert rotor.name == "red \\x1b[31m\\x07 shaft"
+    marked = write(tmp_path, BASE.replace("[materials.steel]", '[materials."st\\u001beel"]').replace(
+        'material = "steel"', 'material = "st\\u001beel"'), "material.toml")
+    assert load_rotor(marked).segments[0].material.name == "st\\x1beel"
     with pytest.raises(ValueError) as caught:
         load_rotor(write(tmp_path, BASE.replace("k = 1e8", "k = -1e8 kg"), "\x1b[2J.toml"))
     assert "\x1b" not in str(caught.value) and str(caught.value).startswith(f"{tmp_path}/\\x1b[2J.toml: invalid TOML")

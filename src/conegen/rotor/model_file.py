@@ -172,10 +172,11 @@ def _materials(source: str, data: Any) -> dict[str, ShaftMaterial]:
         if table.has("G") == table.has("nu"):
             which = "both" if table.has("G") else "neither"
             raise ValueError(f"{table.where}: G, nu: exactly one of G and nu is needed, got {which}")
+        shown = values.printable(name)
         if table.has("G"):
-            materials[name] = ShaftMaterial(name, E, table.get("G"), rho, label=table.where, **damping)
+            materials[name] = ShaftMaterial(shown, E, table.get("G"), rho, label=table.where, **damping)
         else:
-            materials[name] = ShaftMaterial.from_nu(name, E, table.get("nu"), rho, label=table.where, **damping)
+            materials[name] = ShaftMaterial.from_nu(shown, E, table.get("nu"), rho, label=table.where, **damping)
     return materials
 
 
