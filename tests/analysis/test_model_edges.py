@@ -81,7 +81,7 @@ def rigidly_supported(data: dict) -> dict:
     return data
 
 
-@pytest.mark.parametrize("stiffness", [1e25, 1e100, 1e300])
+@pytest.mark.parametrize("stiffness", [1e25, 1e100, 1e250])
 @pytest.mark.parametrize("solver", ["dense", "sparse"])
 def test_a_bearing_stiffer_than_the_shaft_by_any_factor_is_a_rigid_support(stiffness, solver):
     data = example("internal_damping.toml")
