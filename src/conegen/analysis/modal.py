@@ -88,7 +88,7 @@ def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -
     if system.hysteretic:
         result = [hysteretic_mode(system, speed, mode, chosen, frame, N) for mode in result]
         result.sort(key=lambda m: m.frequency_hz)
-    reach = math.sqrt(2) * (abs(lam[-1].imag) if lam.size == k else np.inf)
+    reach = math.sqrt(2) * abs(lam[-1].imag) if lam.size else np.inf  # the range certified for k modes
     overdamped = lam_all[is_overdamped(lam_all) & (np.abs(lam_all) <= reach)]
     overdamped = tuple(complex(z) for z in overdamped[np.argsort(np.abs(overdamped), kind="stable")])
     return ModalResult(speed, tuple(result), chosen, frame, rigid, overdamped)

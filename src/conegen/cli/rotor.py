@@ -62,10 +62,13 @@ def _modes(args: argparse.Namespace) -> int:
         print(f"{i:>3} {mode.frequency_hz:15.4f} {mode.whirl:>9} {mode.log_dec:11.4g} {mode.damping_ratio:14.4g}")
     if result.rigid_body:
         print(f"rigid-body motions left free (zero roots, not listed): {', '.join(result.rigid_body)}")
-    for root in result.overdamped:
-        kind = "divergence (real positive root)" if root.real > 0 else "overdamped"
-        print(f"not a mode: {kind} root {root.real:.6g} {root.imag:+.6g}i 1/s (damping ratio "
-              f"{-root.real / abs(root):.4g})")
+    growing = [root for root in result.overdamped if root.real > 0]
+    for root in growing:
+        print(f"divergence: a real positive root {root.real:.6g} 1/s (not a mode: the rotor is statically "
+              "unstable, buckled or on a negative stiffness)")
+    if len(result.overdamped) > len(growing):
+        print(f"{len(result.overdamped) - len(growing)} overdamped roots (damping ratio >= 1/sqrt(2), or real) "
+              "in the modes' range are not modes (--json lists them)")
     return 0
 
 
