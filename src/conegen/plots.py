@@ -232,6 +232,19 @@ def _outside_noise_floor(log_dec) -> np.ndarray:
     return values
 
 
+def _onset_label(result: Campbell | Stability, onset: float) -> str:
+    """What the onset line is: a Campbell's first unstable sample (the onset lies between it and the
+    sample before), or a Stability's refined onset, divergence or bracketing interval."""
+    if isinstance(result, Campbell):
+        return f"first unstable sample {onset / RPM:.0f} rpm (the onset is before it)"
+    if result.kind == "divergence":
+        return f"divergence from {onset / RPM:.0f} rpm (a real positive root)"
+    if result.onset_interval is not None:
+        low, high = (x / RPM for x in result.onset_interval)
+        return f"onset between {low:.0f} and {high:.0f} rpm"
+    return f"onset {onset / RPM:.0f} rpm"
+
+
 def plot_stability(result: Campbell | Stability, path, speeds_rad_s=None) -> Path:
     """Logarithmic decrements against speed, with the onset of instability: of a ``Campbell``
     (every track, by whirl; the onset the first sample with one below -STABILITY_TOL), or of a
@@ -261,7 +274,7 @@ def plot_stability(result: Campbell | Stability, path, speeds_rad_s=None) -> Pat
                  label=f"solver noise floor: |log dec| <= {STABILITY_TOL:g}, drawn as 0")
     axes.set_ylim(limits)
     if onset is not None:
-        axes.axvline(onset / RPM, color="tab:red", ls="--", label=f"onset {onset / RPM:.0f} rpm")
+        axes.axvline(onset / RPM, color="tab:red", ls="--", label=_onset_label(result, onset))
     axes.set_xlabel("speed (rev/min)")
     axes.set_ylabel("logarithmic decrement")
     axes.set_title("stability")
