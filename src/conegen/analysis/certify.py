@@ -7,9 +7,13 @@ conjugation), the winding number of f around |z| = r is the number of roots insi
 that were *not* found. As f(conj z) = conj f(z), it is twice the change of arg f along the upper
 half circle over 2 pi. arg f is sampled at points r e^{i theta}, 0 <= theta <= pi, refined
 where two neighbours differ by more than CERTIFY_STEP (an unfound root near the circle turns the
-argument quickly; far roots only slowly), and the wrapped differences summed. The radius is
-taken in the widest gap (ratio of consecutive |lambda_j|) above the radius that must be covered,
-away from every root found. Each sample is one LU (``log_determinant``).
+argument quickly; far roots only slowly), and the wrapped differences summed: 9 to CERTIFY_POINTS
+samples (24 on the benchmark rotors of 100 to 10,000 elements). A root missed deep inside the
+circle (what a wrong shift does: the lowest modes lost) adds 2 pi steadily and is always
+counted; one within a sample spacing of the circle could escape the count. The radius is
+taken in the first gap (ratio of consecutive |lambda_j| of at least CERTIFY_GAP; else the widest)
+above the radius that must be covered, away from every root found and as far as possible inside
+the largest found (the unfound roots lie beyond it). Each sample is one LU (``log_determinant``).
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ import math
 import numpy as np
 
 from ..rotor.pencil import Pencil, log_determinant
-from .tolerances import CERTIFY_POINTS, CERTIFY_STEP
+from .tolerances import CERTIFY_GAP, CERTIFY_POINTS, CERTIFY_STEP
 
 
 def certify(pencil: Pencil, roots: np.ndarray, needed: float) -> bool:
@@ -37,9 +41,12 @@ def certify(pencil: Pencil, roots: np.ndarray, needed: float) -> bool:
         return False
     candidates = above[:-1]
     ratios = sizes[candidates + 1] / sizes[candidates]
-    j = int(candidates[np.argmax(ratios)])
     if ratios.max() <= 1 + 1e-6:
         return False
+    # the first clear gap (the unfound roots, beyond the largest found, then turn the argument
+    # least: they are farthest from the circle), else the widest
+    clear = np.flatnonzero(ratios >= CERTIFY_GAP)
+    j = int(candidates[clear[0]] if clear.size else candidates[np.argmax(ratios)])
     radius = math.sqrt(sizes[j] * sizes[j + 1])
     return unfound_inside(pencil, known, radius) == 0
 

@@ -41,9 +41,13 @@ OVERDAMPED_RATIO = 0.7071067811865476
 #: on the pinned shaft, nodal and condensed, 300 to 30,000 elements).
 ROUNDING_LIMIT = 1e-5
 #: The completeness certificate (``certify``) refines its samples of arg det P until neighbours
-#: differ by at most this (rad; an unresolved root turns it by up to pi between samples) ...
-CERTIFY_STEP = 0.7853981633974483
+#: differ by at most this (rad; below pi, so that the wrapped differences add up to the change;
+#: a missing root deep inside the circle turns the argument steadily and is always counted, one
+#: within a sample spacing of the circle could escape, which the gap choice keeps unlikely) ...
+CERTIFY_STEP = 1.5707963267948966
 #: ... with at most this many samples on the half circle (else no proof: the solver asks for more roots).
 CERTIFY_POINTS = 513
 #: Free DOFs up to which a sparse solve that cannot be proved complete falls back to the dense one.
 DENSE_FALLBACK = 4000
+#: ... on a circle in the first gap between found roots whose radii differ by this ratio.
+CERTIFY_GAP = 1.05
