@@ -393,14 +393,15 @@ def test_disk_rotor_campbell_tracking_and_critical_speeds():
     """Heavy disk at a quarter span, 0-3000 rad/s (31 samples). Whirl: every forward track rises
     with speed and every backward one falls (gyroscopic stiffening: verifies the sign convention
     of Im(V conj W)); labels stay constant along each track; the MAC between neighbouring speeds
-    stays > 0.99 on every track. Critical speeds of order 1: 2 pi f = Omega at the refined speed to
+    stays > 0.99 on every track. Progress: each speed, then each interval of the critical-speed
+    search. Critical speeds of order 1: 2 pi f = Omega at the refined speed to
     1e-6 (observed ~1e-12), bracketed by the sampled curves; the first forward one equals an
     independent brentq on the first forward frequency (1e-9)."""
     system = assemble(disk_rotor())
     speeds = np.linspace(0.0, 3000.0, 31)
     calls = []
     result = an.campbell(system, speeds, k=6, progress=lambda i, n: calls.append((i, n)))
-    assert calls[-1] == (31, 31) and len(calls) == 31
+    assert calls[-1] == (61, 61) and len(calls) == 61  # 31 speeds, then 30 intervals of the search
     f = result.frequency_hz
     assert np.all(result.mac > 0.99), result.mac.min(axis=0)
     for j in range(f.shape[1]):
@@ -427,22 +428,25 @@ def test_campbell_tracks_crossing_modes():
     tilt, so nearly speed independent): a true crossing (symmetric vs antisymmetric shapes). Tracked
     by MAC, each curve keeps its identity: the falling track starts above and ends below the other
     two by > 10%, its whirl stays "backward", and the neighbour MAC stays > 0.99 on every track
-    (sorting by frequency would swap the shapes: MAC ~ 0 at the crossing)."""
+    where it is present on both sides (sorting by frequency would swap the shapes: MAC ~ 0 at the
+    crossing). The forward whirl at 485.9 Hz rises out of the lowest 6 at once and its track ends
+    there; a backward one enters and starts a track: 6 tracks present at every speed."""
     rotor = Rotor((Segment(1.2, D, 0.0, STEEL, 12),), disks=(Disk(6, 15.0, 0.8, 0.4),),
                   supports=(Support(0, ("v", "w")), Support(12, ("v", "w"))))
     speeds = np.linspace(0.0, 4000.0, 41)
     result = an.campbell(assemble(rotor), speeds, k=6, orders=())
     f = result.frequency_hz
     assert result.critical_speeds == () and result.orders == ()
-    assert np.all(result.mac > 0.99), result.mac.min(axis=0)
-    falling = int(np.argmin(f[-1]))
+    assert np.all(np.isfinite(f).sum(axis=1) == 6) and f.shape[1] == 7
+    assert np.nanmin(result.mac) > 0.99, np.nanmin(result.mac, axis=0)
+    falling = int(np.nanargmin(f[-1]))
     assert f[0, falling] == pytest.approx(172.8, rel=1e-3) and set(result.whirl[:, falling]) == {"backward"}
     crossed = [j for j in range(f.shape[1]) if f[0, j] < 0.9 * f[0, falling] and f[-1, j] > 1.1 * f[-1, falling]]
     assert len(crossed) == 2, f[[0, -1]]
     assert {result.whirl[-1, j] for j in crossed} == {"forward", "backward"}
     # sorting each speed by frequency would not be continuous: the sorted lowest curve jumps shape
     sorted_lowest = np.sort(f, axis=1)[:, 0]
-    assert np.argmin(f[0]) != np.argmin(f[-1]) and sorted_lowest[-1] == f[-1, falling]
+    assert np.nanargmin(f[0]) != np.nanargmin(f[-1]) and sorted_lowest[-1] == f[-1, falling]
 
 
 # --------------------------------------------------------------------------- 6. static deflection

@@ -1,9 +1,9 @@
-"""Campbell diagrams: modes tracked over speed by shape (MAC), and critical speeds, the
-crossings of tracked modes with the excitation orders."""
+"""Campbell diagrams: at every speed the modes that ``modes`` reports there, on tracks (each a
+mode followed by its shape, MAC), and the critical speeds, the crossings of the modes with the
+excitation orders, searched on the modes themselves whatever the speed grid."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -12,127 +12,282 @@ from ..rotor.system import RotorSystem
 from ..units import check_speeds
 from .eigen import blas_threads
 from .results import Campbell, CriticalSpeed, Mode
-from .roots import bracketed_root
+from .roots import assignment, bracketed_root, mac, mac_matrix
 from .sweep import Carried, Sweep
+from .tolerances import CRITICAL_REFINEMENTS, CRITICAL_SEARCH_STEPS, CRITICAL_TOL, TRACK_MAC
+
+Track = dict[int, Mode]  # a track: its mode at each speed index where it is present (contiguous)
+Point = tuple[float, complex, np.ndarray]  # a followed root: speed, eigenvalue, free-DOF vector
 
 
 def campbell(system: RotorSystem, speeds: Sequence[float], k: int = 12, *, orders: Sequence[float] = (1.0,),
              progress: Callable[[int, int], None] | None = None) -> Campbell:
-    """Campbell diagram: the lowest ``k`` modes at the first speed, followed over ``speeds``
-    (increasing, rad/s) by shape correlation, not by frequency order: at each speed the
-    k + 4 lowest modes are candidates, and the MAC matrix between the tracked shapes at
-    the previous speed and the candidates is assigned one to one
-    (``assignment``, maximising the total MAC). The modes at each
-    speed are those ``modes`` gives, computed by continuation from the previous speed
-    (``Sweep``).
+    """Campbell diagram over ``speeds`` (increasing, rad/s): at every speed the ``k`` modes that
+    ``modes(system, speed, k)`` reports, computed by continuation (``Sweep``, which checks the
+    continued set and solves in full where it cannot prove it), on tracks. A track is a mode
+    followed by its shape: the tracks present at one speed are assigned one to one to the modes
+    of the next speed and the margin roots beyond them (largest total MAC, ``assignment``); a
+    track assigned to a mode with MAC >= TRACK_MAC goes on, else (a margin root: the mode left
+    the lowest ``k``; or a lower MAC) it ends, and a mode no track reached starts a new one. The
+    result's arrays hold NaN (whirl None) where a track is absent.
 
-    Critical speeds: where a tracked mode's frequency crosses the excitation
-    order * Omega / 2 pi, bracketed by neighbouring samples (sign change of
-    2 pi f(Omega) - order Omega) and refined by ``bracketed_root`` (regula falsi) on the tracked
-    mode (the candidate with the largest MAC to the bracket's left shape, continued from
-    the bracket's left sample) to ~1e-12 relative. ``progress(i, total)`` is called after
-    each speed."""
+    Critical speeds, per order: where a mode's frequency crosses order * Omega / 2 pi. On each
+    interval of neighbouring speeds every track that might cross (a sign change of
+    2 pi f - order Omega at the samples, a sample near the line, a track that starts, ends or
+    changes shape, or an interval wider than the range / CRITICAL_SEARCH_STEPS) is followed root
+    by root (``Sweep.follow``) in steps of at most that width, with midpoints inserted where a
+    parabola through the samples dips across the line; each sign change on the followed root is
+    refined by ``bracketed_root`` to ~1e-12 relative. A crossing is reported only if
+    |2 pi f - order Omega| <= CRITICAL_TOL order Omega and the root is one of the ``k`` modes at
+    that speed, once (the same root found from two tracks is one), naming the track of largest
+    MAC at the nearer sample. ``progress(i, total)`` is called after each speed and each
+    interval of the search."""
     speeds = check_speeds(speeds)
+    if k < 1:
+        raise ValueError(f"k: must be >= 1 ({k!r})")
     with blas_threads(system.free.size, "auto"):
         return _campbell(system, speeds, k, tuple(float(o) for o in orders), progress)
 
 
 def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[float, ...],
               progress: Callable[[int, int], None] | None) -> Campbell:
-    total = speeds.size
-    sweep = Sweep(system, k + 4)
-    carried: list[Carried | None] = [None] * total
-    candidates, carried[0] = sweep.modes(speeds[0], None)
-    first = sorted(sorted(candidates, key=lambda m: abs(m.eigenvalue))[:k], key=lambda m: m.eigenvalue.imag)
-    K = len(first)
-    frequency = np.empty((total, K))
-    log_dec = np.empty((total, K))
-    whirl = np.empty((total, K), dtype=object)
-    macs = np.ones((max(total - 1, 0), K))
-    shapes = np.empty((total, K, system.n_dofs), dtype=complex)
-    roots = np.empty((total, K), dtype=complex)
-    current = list(first)
-
-    def store(i: int, tracked: list[Mode]) -> None:
-        for j, m in enumerate(tracked):
-            frequency[i, j], log_dec[i, j], whirl[i, j] = m.frequency_hz, m.log_dec, m.whirl
-            shapes[i, j], roots[i, j] = m.shape, m.eigenvalue
-
-    store(0, current)
-    if progress is not None:
-        progress(1, total)
-    for i in range(1, total):
-        current, macs[i - 1], carried[i] = sweep.track(speeds[i], carried[i - 1],
-                                                       np.array([m.shape for m in current]).T)
-        store(i, current)
-        if progress is not None:
-            progress(i + 1, total)
-
-    criticals = []
-    for order in orders:
-        for j in range(K):
-            gap = 2 * math.pi * frequency[:, j] - order * speeds
-            for i in range(total - 1):
-                a, b = gap[i], gap[i + 1]
-                if a == 0 and i == 0 and speeds[0] > 0:
-                    criticals.append(CriticalSpeed(float(speeds[0]), order, j, float(frequency[0, j]),
-                                                   str(whirl[0, j])))
-                if not (a > 0 >= b or a < 0 <= b):
-                    continue
-                if b == 0:
-                    criticals.append(CriticalSpeed(float(speeds[i + 1]), order, j, float(frequency[i + 1, j]),
-                                                   str(whirl[i + 1, j])))
-                    continue
-                root, mode = _critical(sweep, speeds[i:i + 2], roots[i:i + 2, j], shapes[i, j], carried[i], order)
-                criticals.append(CriticalSpeed(float(root), order, j, mode.frequency_hz, mode.whirl))
-    criticals.sort(key=lambda c: (c.speed, c.order, c.track))
+    total = speeds.size + (speeds.size - 1 if orders else 0)
+    report = progress if progress is not None else (lambda done, total: None)
+    sweep = Sweep(system, k)
+    tracks: list[Track] = []
+    carried: list[Carried | None] = []
+    alive: list[int] = []
+    for i, speed in enumerate(speeds):
+        found, after = sweep.modes(speed, carried[-1] if carried else None)
+        alive = _link(system, tracks, alive, i, found, after, k)
+        carried.append(after)
+        report(i + 1, total)
+    criticals: list[CriticalSpeed] = []
+    if orders:
+        for i in range(speeds.size - 1):
+            criticals += _interval_criticals(sweep, speeds, tracks, i, carried[i], orders)
+            report(speeds.size + i + 1, total)
+    S, T = speeds.size, len(tracks)
+    frequency, log_dec = np.full((S, T), np.nan), np.full((S, T), np.nan)
+    whirl = np.full((S, T), None, dtype=object)
+    macs = np.full((max(S - 1, 0), T), np.nan)
+    for t, track in enumerate(tracks):
+        for i, mode in track.items():
+            frequency[i, t], log_dec[i, t], whirl[i, t] = mode.frequency_hz, mode.log_dec, mode.whirl
+            if i + 1 in track:
+                macs[i, t] = mac(mode.shape, track[i + 1].shape)
     for array in (frequency, log_dec, whirl, macs):
         array.setflags(write=False)
     speeds = speeds.copy()
     speeds.setflags(write=False)
-    return Campbell(speeds, frequency, log_dec, whirl, orders, tuple(criticals), macs)
+    return Campbell(speeds, frequency, log_dec, whirl, orders, tuple(_distinct(criticals)), macs)
 
 
-def _critical(sweep: Sweep, bracket: np.ndarray, roots: np.ndarray, shape: np.ndarray, carried: Carried | None,
-              order: float) -> tuple[float, Mode]:
-    """The crossing of order * Omega by a tracked mode inside ``bracket`` (its two samples), the
-    mode's ``roots`` at both samples and its ``shape`` and what was ``carried`` at the left one:
-    ``bracketed_root`` on |Im lambda(Omega)| - order Omega with lambda followed (``Sweep.follow``) from
-    the vector of the evaluation before and the root predicted linearly in Omega from the two
-    known roots nearest (the samples', then the evaluations'), the root then checked by the
-    shape-tracked mode (``Sweep.tracked``, Rayleigh-Ritz on the left sample's modes): when
-    following fails or lands on another root (1e-9 relative), the search is repeated on the
-    tracked mode itself."""
-    low, high = float(bracket[0]), float(bracket[1])
-    known = [(low, complex(roots[0])), (high, complex(roots[1]))]
-    latest = [complex(roots[0]), shape[sweep.system.free]]  # each evaluation starts from the one before
+def _link(system: RotorSystem, tracks: list[Track], alive: list[int], i: int, found: tuple[Mode, ...],
+          carried: Carried | None, count: int) -> list[int]:
+    """Put the modes ``found`` at speed ``i`` on the ``tracks`` (``campbell``): the ``alive``
+    tracks (at speed i - 1) are assigned among the modes and the margin roots ``carried``
+    beyond the ``count`` reported; returns the tracks present at speed i."""
+    columns = [m.shape[system.free] for m in found]
+    if carried is not None:
+        columns += list(carried.vectors[:, count:].T)
+    continued: dict[int, int] = {}
+    if alive and columns:
+        previous = np.array([tracks[t][i - 1].shape[system.free] for t in alive]).T
+        table = mac_matrix(previous, np.array(columns).T)
+        if table.shape[0] <= table.shape[1]:
+            pairs = enumerate(assignment(table))
+        else:  # fewer candidates than tracks (a solver that found fewer modes)
+            pairs = ((int(row), column) for column, row in enumerate(assignment(table.T)))
+        continued = {int(column): alive[row] for row, column in pairs
+                     if column < len(found) and table[row, column] >= TRACK_MAC}
+    present = []
+    for j, mode in enumerate(found):
+        if j not in continued:
+            tracks.append({})
+            continued[j] = len(tracks) - 1
+        tracks[continued[j]][i] = mode
+        present.append(continued[j])
+    return present
 
-    def predicted(speed: float) -> complex:
-        (a, la), (b, lb) = sorted(known, key=lambda point: abs(point[0] - speed))[:2]
-        return la + (lb - la) * (speed - a) / (b - a) if a != b else la
 
-    def followed(speed: float) -> float:
-        found = sweep.follow(speed, predicted(speed), latest[1])
-        if found is None:
+def _interval_criticals(sweep: Sweep, speeds: np.ndarray, tracks: list[Track], i: int, carried: Carried | None,
+                        orders: tuple[float, ...]) -> list[CriticalSpeed]:
+    """The critical speeds found on the interval (speeds[i], speeds[i + 1]) (``campbell``)."""
+    a, b = float(speeds[i]), float(speeds[i + 1])
+    width = (float(speeds[-1]) - float(speeds[0])) / CRITICAL_SEARCH_STEPS
+    free = sweep.system.free
+    criticals = []
+    for track in tracks:
+        searched = [order for order in orders if _may_cross(track, i, a, b, order, b - a > width)]
+        if not searched:
+            continue
+        points = []
+        if i in track:
+            points = _branch(sweep, a, b, track[i].eigenvalue, track[i].shape[free], width)
+        if points and points[-1][0] != b and i + 1 in track:  # the rest from the other end
+            points += _branch(sweep, b, points[-1][0], track[i + 1].eigenvalue, track[i + 1].shape[free],
+                              width)[::-1]
+        elif not points:
+            points = _branch(sweep, b, a, track[i + 1].eigenvalue, track[i + 1].shape[free], width)[::-1]
+        for order in searched:
+            for speed, root, vector in _crossings(sweep, points, order):
+                critical = _verified(sweep, tracks, i, a, b, carried, order, speed, root, vector)
+                if critical is not None:
+                    criticals.append(critical)
+    return criticals
+
+
+def _may_cross(track: Track, i: int, a: float, b: float, order: float, wide: bool) -> bool:
+    """Whether ``track`` is searched on (a, b) for ``order``: unless present at both samples with one
+    shape (MAC >= 0.9), on one side of the line and far from it (farther than its change across
+    the interval, twice), on an interval no wider than the search step."""
+    if wide or i not in track or i + 1 not in track or mac(track[i].shape, track[i + 1].shape) < 0.9:
+        return True
+    ga = abs(track[i].eigenvalue.imag) - order * a
+    gb = abs(track[i + 1].eigenvalue.imag) - order * b
+    return ga * gb <= 0 or min(abs(ga), abs(gb)) <= 2 * abs(gb - ga)
+
+
+def _branch(sweep: Sweep, start: float, end: float, root: complex, vector: np.ndarray, width: float) -> list[Point]:
+    """One root followed (``Sweep.follow``) from ``start`` towards ``end`` in steps of at most
+    ``width``, each from a linear prediction, kept when it lands on the same mode (MAC >=
+    TRACK_MAC with the step before); a failed step is halved, at most CRITICAL_REFINEMENTS times
+    over the branch (then the branch stops where it got)."""
+    points: list[Point] = [(start, complex(root), vector)]
+    largest = min(abs(end - start), width) if width > 0 else abs(end - start)
+    step, halvings = largest, 0
+    direction = 1.0 if end >= start else -1.0
+    while points[-1][0] != end and step > 0:
+        speed, lam, x = points[-1]
+        target = end if abs(end - speed) <= step else speed + direction * step
+        predicted = lam
+        if len(points) > 1:
+            before, lam_before, _ = points[-2]
+            predicted = lam + (lam - lam_before) * (target - speed) / (speed - before)
+        got = sweep.follow(target, predicted, x)
+        if got is None or mac(got[1], x) < TRACK_MAC:
+            if halvings == CRITICAL_REFINEMENTS:
+                break
+            step, halvings = step / 2, halvings + 1
+            continue
+        points.append((target, *got))
+        step = min(2 * step, largest)
+    return points
+
+
+def _gap(point: Point, order: float) -> float:
+    return abs(point[1].imag) - order * point[0]
+
+
+def _crossings(sweep: Sweep, points: list[Point], order: float) -> list[Point]:
+    """The crossings of ``order`` Omega by the followed root ``points`` (ascending speed):
+    midpoints inserted where the samples may hide two crossings (``_dip``), then every sign
+    change refined by ``bracketed_root`` on the root followed from the sample before."""
+    points = sorted(points, key=lambda p: p[0])
+    for _ in range(CRITICAL_REFINEMENTS):
+        gaps = [_gap(p, order) for p in points]
+        inserted = False
+        for j in range(len(points) - 2, -1, -1):
+            if gaps[j] * gaps[j + 1] > 0 and (len(points) == 2 or _dip(points, gaps, j)):
+                (a, la, xa), (b, lb, _) = points[j], points[j + 1]
+                middle = (a + b) / 2
+                got = sweep.follow(middle, (la + lb) / 2, xa)
+                if got is not None and a < middle < b:
+                    points.insert(j + 1, (middle, *got))
+                    inserted = True
+        if not inserted:
+            break
+    found = []
+    gaps = [_gap(p, order) for p in points]
+    for j, point in enumerate(points):
+        if gaps[j] == 0:
+            found.append(point)
+        elif j + 1 < len(points) and gaps[j] * gaps[j + 1] < 0:
+            crossing = _refined(sweep, points[j], points[j + 1], order)
+            if crossing is not None:
+                found.append(crossing)
+    return found
+
+
+def _dip(points: list[Point], gaps: list[float], j: int) -> bool:
+    """Whether the parabola through three neighbouring samples (j - 1 or j + 2 with j, j + 1)
+    has its extremum inside (points[j], points[j + 1]) across the line from both samples."""
+    for first in (j - 1, j):
+        if first < 0 or first + 2 >= len(points):
+            continue
+        x = np.array([points[first + n][0] for n in range(3)])
+        y = np.array([gaps[first + n] for n in range(3)])
+        c2, c1, c0 = np.polyfit(x - x[1], y, 2)
+        if c2 == 0:
+            continue
+        vertex = -c1 / (2 * c2)
+        inside = points[j][0] - x[1] < vertex < points[j + 1][0] - x[1]
+        if inside and (c0 + c1 * vertex + c2 * vertex**2) * gaps[j] <= 0:
+            return True
+    return False
+
+
+def _refined(sweep: Sweep, left: Point, right: Point, order: float) -> Point | None:
+    """The crossing between two followed samples with gaps of opposite signs: ``bracketed_root``
+    on the root followed from the evaluation before (the left sample first); None if following
+    fails inside."""
+    latest = [left]
+
+    def gap(speed: float) -> float:
+        if speed == left[0]:
+            return _gap(left, order)
+        if speed == right[0]:
+            return _gap(right, order)
+        _, lam, x = latest[-1]
+        got = sweep.follow(speed, lam, x)
+        if got is None:
             raise _FollowFailed
-        latest[:] = found
-        known.append((speed, found[0]))
-        return abs(found[0].imag) - order * speed
-
-    def tracked(speed: float) -> float:
-        return abs(sweep.tracked(speed, carried, shape).eigenvalue.imag) - order * speed
+        latest.append((speed, *got))
+        return _gap(latest[-1], order)
 
     try:
-        crossing = bracketed_root(followed, low, high, xtol=1e-12 * high, rtol=1e-14)
-        mode = sweep.tracked(crossing, carried, shape)
-        found = sweep.follow(crossing, *latest)
-        if found is not None and abs(mode.eigenvalue - found[0]) <= 1e-9 * abs(found[0]):
-            return crossing, mode
+        crossing = bracketed_root(gap, left[0], right[0], xtol=1e-12 * right[0], rtol=1e-14)
     except _FollowFailed:
-        pass
-    crossing = bracketed_root(tracked, low, high, xtol=1e-12 * high, rtol=1e-14)
-    return crossing, sweep.tracked(crossing, carried, shape)
+        return None
+    for point in (left, right, *latest[::-1]):
+        if point[0] == crossing:
+            return point
+    return None
+
+
+def _verified(sweep: Sweep, tracks: list[Track], i: int, a: float, b: float, carried: Carried | None,
+              order: float, speed: float, root: complex, vector: np.ndarray) -> CriticalSpeed | None:
+    """The critical speed of a crossing if it is on its order line (CRITICAL_TOL) and its root is
+    one of the modes at that speed (``Sweep.modes`` continued from the left sample); its track
+    the present one of largest MAC at the nearer sample."""
+    if speed <= 0 or abs(abs(root.imag) - order * speed) > CRITICAL_TOL * order * speed:
+        return None
+    there, _ = sweep.modes(speed, carried)
+    matching = [m for m in there if abs(m.eigenvalue - root) <= 1e-6 * abs(root)]
+    if not matching:
+        return None
+    mode = matching[0]
+    sides = (i, i + 1) if speed - a <= b - speed else (i + 1, i)
+    for side in sides:
+        present = [t for t, track in enumerate(tracks) if side in track]
+        if present:
+            track = max(present, key=lambda t: mac(tracks[t][side].shape, mode.shape))
+            return CriticalSpeed(float(speed), order, track, abs(root.imag) / (2 * np.pi), mode.whirl)
+    return None
+
+
+def _distinct(criticals: list[CriticalSpeed]) -> list[CriticalSpeed]:
+    """Each crossing once: of those of one order within 1e-8 (relative) in speed and frequency
+    (one root reached from two tracks or two intervals), the first; by speed, order, track."""
+    kept: list[CriticalSpeed] = []
+    for c in sorted(criticals, key=lambda c: (c.order, c.speed)):
+        if kept and kept[-1].order == c.order and abs(kept[-1].speed - c.speed) <= 1e-8 * c.speed \
+                and abs(kept[-1].frequency_hz - c.frequency_hz) <= 1e-8 * c.frequency_hz:
+            continue
+        kept.append(c)
+    return sorted(kept, key=lambda c: (c.speed, c.order, c.track))
 
 
 class _FollowFailed(Exception):
-    """``Sweep.follow`` did not converge: the critical-speed search tracks by shape instead."""
+    """``Sweep.follow`` did not converge inside a bracket: that crossing is not reported."""

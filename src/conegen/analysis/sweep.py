@@ -3,7 +3,6 @@ modes, refinement, the checks that fall back to the full solve, and root followi
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -11,43 +10,56 @@ import scipy.linalg as sla
 
 from ..rotor.pencil import Pencil
 from ..rotor.system import RotorSystem
-from .eigen import dense_eigvals, is_underdamped, lowest_roots, null_vectors, refine_steps
+from .eigen import dense_eig, dense_eigvals, is_underdamped, lowest_roots, null_vectors, refine_steps, sparse_eig
 from .modal import modes
 from .results import Mode
-from .roots import assignment, mac, mac_matrix
-from .shapes import make_mode, make_modes, quarter_turn_free, residual, residuals, split_pairs
+from .roots import mac_matrix
+from .shapes import make_mode, make_modes, quarter_turn_free, residual, residuals, signed_whirl, split_pairs
 from .tolerances import CONTINUATION_MARGIN, CONTINUATION_STEP, CONTINUATION_TOL, DENSE_LIMIT, FOLLOW_STEPS, FOLLOW_TOL
 
 
 @dataclass(frozen=True)
 class Carried:
-    """What a sweep carries from one speed to the next: the ``keep`` refined roots of smallest
-    |lambda| (ascending |lambda|) and their free-DOF vectors."""
+    """What a sweep carries from one speed to the next: the ``keep`` roots that are modes
+    (``is_underdamped``), ascending |lambda|, and their free-DOF vectors; and the roots that are
+    not modes (overdamped, real, rigid-body; Im >= 0) within the modes' radius, with theirs:
+    such a root may become a mode at a higher speed (a seal's damping falling with speed)."""
 
     roots: np.ndarray
     vectors: np.ndarray
+    others: np.ndarray
+    other_vectors: np.ndarray
+
+    @property
+    def basis(self) -> np.ndarray:
+        """The real span the next speed's Rayleigh-Ritz works in (real and imaginary parts)."""
+        vectors = np.hstack([self.vectors, self.other_vectors])
+        return np.hstack([vectors.real, vectors.imag])
 
 
 class Sweep:
     """Modes of a rotor at many speeds (Campbell diagram, critical speeds) by continuation.
 
     At the first speed (and wherever continuation is refused) the roots come from the full
-    solve of ``modes``. At a next speed the pencil is projected on the span of the real and
-    imaginary parts of the ``keep`` = count + CONTINUATION_MARGIN vectors carried from a
-    neighbouring speed (Rayleigh-Ritz: W^T M W, W^T C W, W^T K W with W orthonormal, solved
-    densely); the ``keep`` Ritz roots of smallest |lambda| are carried on, and the ``count``
-    reported ones are refined on the full pencil by the shift-invert step of ``refine``
-    (the step the full solve ends with; the margin roots stay Ritz values, the next basis).
-    The result is accepted when (i) every refined root has a backward error below
-    CONTINUATION_TOL, (ii) it lies within CONTINUATION_STEP (relative) of its Ritz value (the
-    Ritz vector was close: the step did not jump to another root), (iii) no two refined roots
-    are one mode (the same root with MAC > 0.99) and (iv) the set is complete with margin,
-    on the assumption that a root not carried moves with speed at most twice as far as the
-    carried ones do: such a root had |lambda| >= the largest carried one, a_max, and enters
-    the lowest ``count`` (|lambda| <= b_count) only by moving more than a_max - b_count,
-    which must exceed twice the largest move of the carried roots (ordered |lambda|).
-    Otherwise the full solve is used at that speed. Each speed's pencil comes from one
-    ``PencilFamily`` (``system.pencils``: no sparse arithmetic per speed). A sweep over a hysteretic system (the
+    solve of ``modes`` (``lowest_roots``), and the roots that are not modes within the modes'
+    radius from the solver's roots (``Carried``). At a next speed the pencil is projected on the
+    span of the real and imaginary parts of the carried vectors (``keep`` = count +
+    CONTINUATION_MARGIN modes and the non-modes; Rayleigh-Ritz: W^T M W, W^T C W, W^T K W with W
+    orthonormal, solved densely); the ``keep`` Ritz modes of smallest |lambda| are carried on,
+    and the ``count`` reported ones are refined on the full pencil by the shift-invert step of
+    ``refine`` (the step the full solve ends with; the margin modes stay Ritz values, the next
+    basis), as are the non-modes. The result is accepted when (i) every refined root has a
+    backward error below CONTINUATION_TOL, (ii) it lies within CONTINUATION_STEP (relative) of
+    its Ritz value (the Ritz vector was close: the step did not jump to another root), (iii) no
+    two refined roots are one mode (the same root with MAC > 0.99), (iv) no root changed class:
+    the non-modes inside the radius are as many as carried and none refines to a mode (a root
+    becoming a mode, a seal's mode, enters by a full solve), and (v) the set is complete with
+    margin, on the assumption that a root not carried moves with speed at most twice as far as
+    the carried ones do: such a root had |lambda| >= the largest carried one, a_max, and enters
+    the lowest ``count`` (|lambda| <= b_count) only by moving more than a_max - b_count, which
+    must exceed twice the largest move of the carried roots (ordered |lambda|). Otherwise the
+    full solve is used at that speed. Each speed's pencil comes from one ``PencilFamily``
+    (``system.pencils``: no sparse arithmetic per speed). A sweep over a hysteretic system (the
     whirl iteration per mode) uses ``modes`` at every speed."""
 
     def __init__(self, system: RotorSystem, count: int):
@@ -60,17 +72,17 @@ class Sweep:
         self.solved = 0
 
     def modes(self, speed: float, carried: Carried | None) -> tuple[tuple[Mode, ...], Carried | None]:
-        """The lowest ``count`` modes at ``speed`` (as ``modes`` lists them) and what to carry on."""
+        """The lowest ``count`` modes at ``speed`` (as ``modes`` lists them) and what to carry on:
+        its ``roots[:count]`` are these modes, ``roots[count:]`` the margin (Ritz values)."""
         if self.system.hysteretic:
             return modes(self.system, speed, self.count).modes, None
         pencil = self.family.at(speed)
         M, C, K = pencil.M, pencil.C, pencil.K
-        continued = self._continue(pencil, carried) if carried is not None else None
-        if continued is None:
+        found = self._continue(pencil, carried) if carried is not None else None
+        if found is None:
             found = self._solved(pencil)
         else:
             self.continued += 1
-            found = continued[0]
         lam, X = found.roots[:self.count], found.vectors[:, :self.count]
         order = np.argsort(lam.imag, kind="stable")
         lam, X = lam[order], X[:, order]
@@ -78,122 +90,104 @@ class Sweep:
         return tuple(make_modes(self.system, lam, X)), found
 
     def _solved(self, pencil: Pencil) -> Carried:
-        """The full solve (``modes``'s) of the ``keep`` lowest roots, ascending |lambda|."""
+        """The full solve (``modes``'s) of the ``keep`` lowest modes, ascending |lambda|, and the
+        solver's roots that are not modes within their radius."""
         self.solved += 1
-        lam, X = lowest_roots(pencil.M, pencil.C, pencil.K, self.keep, self.solver, self.N, pencil=pencil)
-        order = np.argsort(np.abs(lam), kind="stable")
-        return Carried(lam[order], X[:, order])
-
-    def track(self, speed: float, carried: Carried | None, previous: np.ndarray
-              ) -> tuple[list[Mode], np.ndarray, Carried | None]:
-        """The modes at ``speed`` assigned one to one to the tracked shapes ``previous`` (full
-        shapes, one column per track) among the lowest ``count``: the assignment of largest total
-        MAC (``assignment``) on the Ritz vectors, then only the
-        assigned roots refined. Returns the modes in the order of the tracks, the MAC of each
-        with its previous shape, and what to carry on."""
-        if self.system.hysteretic:
-            candidates = modes(self.system, speed, self.count).modes
-            table = mac_matrix(previous, np.array([m.shape for m in candidates]).T)
-            assigned = assignment(table)
-            return [candidates[c] for c in assigned], table[np.arange(len(assigned)), assigned], None
-        free = previous[self.system.free]
-
-        def assign(X: np.ndarray) -> np.ndarray:
-            return assignment(mac_matrix(free, X))
-
-        pencil = self.family.at(speed)
         M, C, K = pencil.M, pencil.C, pencil.K
-        continued = self._continue(pencil, carried, assign) if carried is not None else None
-        if continued is None:
-            found = self._solved(pencil)
-            assigned = assign(found.vectors[:, :self.count])
-            lam, X = found.roots[assigned], found.vectors[:, assigned]
+        lam, X = lowest_roots(M, C, K, self.keep, self.solver, self.N, pencil=pencil)
+        order = np.argsort(np.abs(lam), kind="stable")
+        if self.solver == "dense":
+            every, Y = dense_eig(M, C, K)
         else:
-            self.continued += 1
-            found, lam, X = continued
-        order = np.argsort(lam.imag, kind="stable")  # repeated roots: their circular parts
-        X = X.copy()
-        X[:, order] = split_pairs(lam[order], X[:, order], M, C, K, self.N)
-        tracked = make_modes(self.system, lam, X)
-        macs = np.array([mac(m.shape, previous[:, j]) for j, m in enumerate(tracked)])
-        return tracked, macs, found
-
-    def tracked(self, speed: float, carried: Carried | None, reference: np.ndarray) -> Mode:
-        """The mode at ``speed`` among the lowest ``count`` whose shape is closest (MAC) to
-        ``reference`` (a full shape); continued from ``carried``, only that root refined."""
-        free = reference[self.system.free][:, None]
-
-        def pick(X: np.ndarray) -> np.ndarray:
-            return np.array([np.argmax(mac_matrix(free, X)[0])])
-
-        if carried is not None and not self.system.hysteretic:
-            continued = self._continue(self.family.at(speed), carried, pick)
-            if continued is not None:
-                self.continued += 1
-                return make_mode(self.system, continued[1][0], continued[2][:, 0])
-        candidates, _ = self.modes(speed, None)
-        return max(candidates, key=lambda m: mac(m.shape, reference))
+            every, Y = sparse_eig(M, C, K, 2 * self.keep + 10, 0.0, pencil)
+        radius = np.abs(lam).max() if lam.size else np.inf
+        others = _non_modes(every, M, K, radius)
+        return Carried(lam[order], X[:, order], every[others], Y[:, others])
 
     def follow(self, speed: float, root: complex, vector: np.ndarray) -> tuple[complex, np.ndarray] | None:
         """The eigenpair at ``speed`` reached from (``root``, free-DOF ``vector``) of a nearby
         speed by repeated shift-invert steps of ``refine`` (quadratic convergence: until a
         step changes the root by <= FOLLOW_TOL relative, at most FOLLOW_STEPS), if it ends with a
         backward error below CONTINUATION_TOL; else None. Cheap (a few band LUs): what the
-        critical-speed search evaluates, its result then checked by ``tracked``."""
-        if self.family is None:  # hysteretic: the whirl iteration per mode (``tracked``)
-            return None
-        pencil = self.family.at(speed)
+        critical-speed search evaluates. On a hysteretic system each step takes the pencil at the
+        whirl of the root before it (the whirl iteration of ``modes`` within the steps)."""
         lam, X = np.array([complex(root)]), vector[:, None].astype(complex)
         for _ in range(FOLLOW_STEPS):
+            pencil = self._pencil(speed, lam[0], X[:, 0])
+            if pencil is None:
+                return None
             new, X = refine_steps(pencil, lam, X)
             converged = abs(new[0] - lam[0]) <= FOLLOW_TOL * abs(new[0])
             lam = new
             if converged:
                 break
-        if residual(pencil.M, pencil.C, pencil.K, lam[0], X[:, 0]) > CONTINUATION_TOL:
+        pencil = self._pencil(speed, lam[0], X[:, 0])
+        if (pencil is None or not np.isfinite(lam[0])
+                or residual(pencil.M, pencil.C, pencil.K, lam[0], X[:, 0]) > CONTINUATION_TOL):
             return None
         return complex(lam[0]), X[:, 0]
 
-    def _continue(self, pencil: Pencil, carried: Carried,
-                  choose: Callable[[np.ndarray], np.ndarray] | None = None
-                  ) -> tuple[Carried, np.ndarray, np.ndarray] | None:
-        """Rayleigh-Ritz on the carried span and the checks (class docstring); the roots refined
-        are those ``choose`` picks among the lowest ``count`` Ritz vectors (default: all).
-        Returns what to carry on and the refined roots and vectors, in the order chosen."""
-        basis = np.hstack([carried.vectors.real, carried.vectors.imag])
-        Q, R, _ = sla.qr(basis, mode="economic", pivoting=True, check_finite=False)
+    def _pencil(self, speed: float, root: complex, vector: np.ndarray) -> Pencil | None:
+        """The pencil at ``speed``; on a hysteretic system at the signed whirl of (``root``,
+        ``vector``), None where that whirl is the spin (no consistent root: a singular factor)."""
+        if not self.system.hysteretic:
+            return self.family.at(speed)
+        whirl = signed_whirl(make_mode(self.system, root, vector), self.system)
+        if not np.isfinite(whirl) or abs(whirl - speed) <= 1e-12 * max(abs(speed), 1.0):
+            return None
+        return self.system.pencils.at(speed, self.system.hysteretic_factor(speed, whirl))
+
+    def _continue(self, pencil: Pencil, carried: Carried) -> Carried | None:
+        """Rayleigh-Ritz on the carried span and the checks (class docstring): what to carry on,
+        the ``count`` reported modes first (refined), or None."""
+        Q, R, _ = sla.qr(carried.basis, mode="economic", pivoting=True, check_finite=False)
         diagonal = np.abs(np.diag(R))
         W = Q[:, diagonal > 1e-10 * diagonal[0]]  # an orthonormal basis of the span (at rest: real modes)
         MW, CW, KW = (a @ W for a in (pencil.M, pencil.C, pencil.K))
         Mr, Cr, Kr = W.T @ MW, W.T @ CW, W.T @ KW
         try:
-            lam = dense_eigvals(Mr, Cr, Kr)
+            every = dense_eigvals(Mr, Cr, Kr)
         except (np.linalg.LinAlgError, ValueError):
             return None
-        lam = lam[is_underdamped(lam, pencil.M, pencil.K)]
+        lam = every[is_underdamped(every, pencil.M, pencil.K)]
         if lam.size < min(self.keep, carried.roots.size):
             return None
         lam = lam[np.argsort(np.abs(lam), kind="stable")[:self.keep]]
-        Z = null_vectors(Mr, Cr, Kr, lam)
+        before = np.abs(carried.roots)
+        others = every[_non_modes(every, pencil.M, pencil.K, before[-1])]
+        if others.size != carried.others.size:
+            return None
+        Z = null_vectors(Mr, Cr, Kr, np.concatenate([lam, others]))
         X = W @ Z
-        before, after = np.abs(carried.roots), np.abs(lam)
+        after = np.abs(lam)
         common = min(before.size, after.size)
-        drift = float(np.max(np.abs(after[:common] - before[:common])))
+        moves = [np.abs(after[:common] - before[:common]), np.abs(np.sort(np.abs(others)) - np.sort(np.abs(carried.others)))]
+        drift = float(np.max(np.concatenate(moves)))
         if after.size > self.count and before[-1] - after[self.count - 1] <= 2 * drift:
             return None
-        chosen = (np.arange(min(self.count, lam.size)) if choose is None
-                  else np.asarray(choose(X[:, :self.count]), dtype=int))
-        ritz = lam[chosen]
-        refined, vectors = refine_steps(pencil, ritz, X[:, chosen], (MW @ Z[:, chosen], CW @ Z[:, chosen]))
+        refine = np.concatenate([np.arange(min(self.count, lam.size)), lam.size + np.arange(others.size)])
+        ritz = np.concatenate([lam, others])[refine]
+        refined, vectors = refine_steps(pencil, ritz, X[:, refine], (MW @ Z[:, refine], CW @ Z[:, refine]))
         if np.any(np.abs(refined - ritz) > CONTINUATION_STEP * np.abs(refined)):
             return None
-        if np.max(residuals(pencil.M, pencil.C, pencil.K, refined, vectors)) > CONTINUATION_TOL:
+        if np.max(residuals(pencil.M, pencil.C, pencil.K, refined, vectors), initial=0.0) > CONTINUATION_TOL:
+            return None
+        reported = refine.size - others.size
+        if np.any(is_underdamped(refined[reported:], pencil.M, pencil.K)):
             return None
         close = np.abs(refined[:, None] - refined[None, :]) <= 1e-8 * np.abs(refined)[:, None]
         np.fill_diagonal(close, False)
         if np.any(close & (mac_matrix(vectors, vectors) > 0.99)):
             return None
-        lam, X = lam.copy(), X.copy()
-        lam[chosen], X[:, chosen] = refined, vectors
+        lam, X = lam.copy(), X[:, :lam.size].copy()
+        lam[:reported], X[:, :reported] = refined[:reported], vectors[:, :reported]
         order = np.argsort(np.abs(lam), kind="stable")
-        return Carried(lam[order], X[:, order]), refined, vectors
+        return Carried(lam[order], X[:, order], refined[reported:], vectors[:, reported:])
+
+
+def _non_modes(lam: np.ndarray, M, K, radius: float) -> np.ndarray:
+    """Where ``lam`` holds a root that is not a mode (``is_underdamped`` false; one of a conjugate
+    pair: Im >= 0 to rounding) with |lambda| <= ``radius``."""
+    with np.errstate(all="ignore"):
+        return (np.isfinite(lam) & ~is_underdamped(lam, M, K) & (lam.imag >= -1e-9 * np.abs(lam))
+                & (np.abs(lam) <= radius))

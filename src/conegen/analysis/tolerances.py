@@ -34,3 +34,15 @@ WHIRL_PLANAR = 1e-6
 MAX_DAMPING_RATIO = 0.999
 #: Log decrement below -STABILITY_TOL counts as unstable (round-off of undamped modes is ~1e-12).
 STABILITY_TOL = 1e-8
+#: Campbell tracks: a track goes on to the mode of the next speed assigned to it (largest total
+#: MAC) only with a MAC at least this; below, it ends there and the mode starts a track (two
+#: different modes of one rotor have MAC ~ 0, one mode over a speed step ~ 1).
+TRACK_MAC = 0.5
+#: Critical speeds: the search follows each mode in steps of at most the sweep's speed range over
+#: this many (whatever the user's speed grid: a coarse grid is refined inside the search).
+CRITICAL_SEARCH_STEPS = 32
+#: ... halves a step where following fails at most this many times, and inserts at most this
+#: many midpoints where the frequency curve may touch the order line between two samples.
+CRITICAL_REFINEMENTS = 8
+#: A critical speed is reported only if |2 pi f - order Omega| <= this times order Omega there.
+CRITICAL_TOL = 1e-9
