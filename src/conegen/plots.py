@@ -75,22 +75,26 @@ def _whirl_scatter(axes, speeds_rpm: np.ndarray, values: np.ndarray, whirl: np.n
 
 def plot_campbell(campbell: Campbell, path) -> Path:
     """Campbell diagram of ``analysis.campbell`` (frequency in Hz against rev/min): the tracks
-    (grey lines, "track k" at the right end), their whirl per speed, the order lines and the
-    critical speeds (circles, "track k" and the speed)."""
+    (grey lines over the speeds where each is present, "track k" at its last speed), their whirl
+    per speed, the order lines and the critical speeds (circles, "track k" and the speed; labels
+    moved apart where they would overlap, ``_separate_labels``)."""
     figure = new_figure(figsize=(8, 5.5), layout="constrained")
     axes = figure.add_subplot()
     rpm = np.asarray(campbell.speeds, dtype=float) / RPM
     frequency = np.asarray(campbell.frequency_hz, dtype=float)
     _whirl_scatter(axes, rpm, frequency, campbell.whirl)
     top = np.nanmax(frequency) * 1.05 if np.isfinite(frequency).any() else 1.0
+    ends = []
     for k in range(frequency.shape[1]):
         axes.plot(rpm, frequency[:, k], color="0.8", lw=0.8, zorder=1)
-    label_at = -np.inf  # the track names at the right end, upwards, at least ~8 pt apart
-    for k in np.argsort(frequency[-1], kind="stable"):
-        if np.isfinite(frequency[-1, k]):
-            label_at = max(frequency[-1, k], label_at + _TRACK_LABEL_GAP * top)
-            axes.annotate(f"track {k}", (rpm[-1], label_at), textcoords="offset points", xytext=(4, 0),
-                          fontsize=6, va="center", color="0.4", annotation_clip=False)
+        present = np.flatnonzero(np.isfinite(frequency[:, k]))
+        if present.size:
+            ends.append((present[-1], frequency[present[-1], k], k))
+    label_at: dict[int, float] = {}  # the track names at their last speed, upwards, at least ~8 pt apart
+    for last, value, k in sorted(ends, key=lambda end: (end[0], end[1])):
+        label_at[last] = max(value, label_at.get(last, -np.inf) + _TRACK_LABEL_GAP * top)
+        axes.annotate(f"track {k}", (rpm[last], label_at[last]), textcoords="offset points", xytext=(4, 0),
+                      fontsize=6, va="center", color="0.4", annotation_clip=False)
     for order in campbell.orders:
         line = order * rpm / 60.0
         axes.plot(rpm, line, "k--", lw=1.0, zorder=2)
@@ -99,14 +103,16 @@ def plot_campbell(campbell: Campbell, path) -> Path:
             i = int(np.nonzero(visible)[0][-1])
             axes.annotate(f"{order:g}X", (rpm[i], line[i]), textcoords="offset points", xytext=(3, 3), fontsize=8)
     critical = campbell.critical_speeds
+    labels = []
     if critical:
         axes.scatter([c.speed / RPM for c in critical], [c.frequency_hz for c in critical], s=60,
                      facecolors="none", edgecolors="k", linewidths=1.5, zorder=4, label="critical speed")
         for c in critical:  # a forward whirl's name above left, the others' below right (pairs split)
             above = c.whirl == "forward"
-            axes.annotate(f"track {c.track}\n{c.speed / RPM:.0f} rpm", (c.speed / RPM, c.frequency_hz),
-                          textcoords="offset points", xytext=(-5, 5) if above else (5, -5), fontsize=6,
-                          ha="right" if above else "left", va="bottom" if above else "top")
+            labels.append(axes.annotate(f"track {c.track}\n{c.speed / RPM:.0f} rpm", (c.speed / RPM, c.frequency_hz),
+                                        textcoords="offset points", xytext=(-5, 5) if above else (5, -5),
+                                        fontsize=6, ha="right" if above else "left",
+                                        va="bottom" if above else "top"))
     axes.set_xlim(rpm.min(), rpm.max() if rpm.max() > rpm.min() else rpm.min() + 1.0)
     axes.set_ylim(0.0, top)
     axes.set_xlabel("speed (rev/min)")
@@ -114,7 +120,29 @@ def plot_campbell(campbell: Campbell, path) -> Path:
     axes.set_title("Campbell diagram")
     axes.grid(True, alpha=0.3)
     axes.legend(loc="upper left", fontsize=8)
+    _separate_labels(figure, labels)
     return save_png(figure, path)
+
+
+def _separate_labels(figure, labels) -> None:
+    """Move each label (an annotation in offset points), in turn, away from its point (up for a
+    label above it, down for one below) by whole label heights until it overlaps none placed
+    before it (close critical speeds: "4007 rpm" over "4012 rpm" would read "40012 rpm")."""
+    if len(labels) < 2:
+        return
+    figure.draw_without_rendering()  # the final layout: the labels' extents on the page
+    points_per_pixel = 72.0 / figure.dpi
+    placed = []
+    for label in labels:
+        box = label.get_window_extent()
+        sign = 1.0 if label.get_va() == "bottom" else -1.0
+        shift = 0.0
+        while any(box.translated(0, shift).overlaps(other) for other in placed):
+            shift += sign * box.height
+        if shift:
+            dx, dy = label.xyann
+            label.xyann = (dx, dy + shift * points_per_pixel)
+        placed.append(box.translated(0, shift))
 
 
 def plot_mode_shape(system: RotorSystem, mode: Mode, path) -> Path:

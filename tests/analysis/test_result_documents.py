@@ -63,12 +63,30 @@ def test_a_campbell_document_names_tracks():
     document = roundtrip(result.to_dict())
     assert document["speed_rpm"] == [0.0, 100.0] and document["orders"] == [1.0]
     assert document["tracks"] == [
-        {"track": 0, "frequency_hz": [10.0, 30.0], "whirl": ["backward", "backward"], "log_dec": [0.1, 0.3],
+        {"track": 0, "span_rpm": [0.0, 100.0], "frequency_hz": [10.0, 30.0], "whirl": ["backward", "backward"], "log_dec": [0.1, 0.3],
          "mac": [0.99]},
-        {"track": 1, "frequency_hz": [20.0, 25.0], "whirl": ["forward", "forward"], "log_dec": [0.2, None],
+        {"track": 1, "span_rpm": [0.0, 100.0], "frequency_hz": [20.0, 25.0], "whirl": ["forward", "forward"], "log_dec": [0.2, None],
          "mac": [0.98]}]
     assert [[m["track"] for m in modes] for modes in document["modes"]] == [[0, 1], [1, 0]]
     assert document["modes"][1][0] == {"track": 1, "frequency_hz": 25.0, "whirl": "forward", "log_dec": None}
     assert document["critical_speeds_rpm"] == [50.0]
     assert document["critical_speeds"] == [{"speed_rpm": 50.0, "order": 1.0, "track": 1,
                                             "frequency_hz": 50.0 / 60.0, "whirl": "forward"}]
+
+
+def test_a_campbell_document_holds_null_where_a_track_is_absent():
+    """A track that ends (a mode leaving the lowest k) and one that starts: null in its arrays
+    where it is absent, its span_rpm the speeds where it is present, and the table per speed
+    only the tracks present."""
+    speeds = np.array([0.0, 100.0, 200.0]) * RPM
+    frequency = np.array([[10.0, 20.0, math.nan], [11.0, math.nan, 15.0], [12.0, math.nan, 14.0]])
+    whirl = np.array([["forward", "backward", None], ["forward", None, "backward"],
+                      ["forward", None, "backward"]], dtype=object)
+    macs = np.array([[1.0, math.nan, math.nan], [1.0, math.nan, 0.99]])
+    result = Campbell(speeds, frequency, frequency / 100, whirl, (), (), macs)
+    document = roundtrip(result.to_dict())
+    assert [t["span_rpm"] for t in document["tracks"]] == [[0.0, 200.0], [0.0, 0.0], [100.0, 200.0]]
+    assert document["tracks"][1]["frequency_hz"] == [20.0, None, None]
+    assert document["tracks"][2]["whirl"] == [None, "backward", "backward"]
+    assert document["tracks"][2]["mac"] == [None, 0.99]
+    assert [[m["track"] for m in modes] for modes in document["modes"]] == [[0, 1], [0, 2], [0, 2]]

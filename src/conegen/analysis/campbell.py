@@ -118,7 +118,7 @@ def _interval_criticals(sweep: Sweep, speeds: np.ndarray, tracks: list[Track], i
     width = (float(speeds[-1]) - float(speeds[0])) / CRITICAL_SEARCH_STEPS
     free = sweep.system.free
     criticals = []
-    for track in tracks:
+    for track in (track for track in tracks if i in track or i + 1 in track):
         searched = [order for order in orders if _may_cross(track, i, a, b, order, b - a > width)]
         if not searched:
             continue

@@ -105,9 +105,10 @@ class CriticalSpeed:
 
 @dataclass(frozen=True)
 class Campbell:
-    """Tracked modes over speeds: frequency_hz, log_dec, whirl (S, K), column k the track k
-    (one mode followed by shape); mac (S - 1, K) is the MAC of each track between
-    neighbouring speeds (1: the same shape)."""
+    """Tracked modes over speeds: frequency_hz, log_dec, whirl (S, T), column t the track t (one
+    mode followed by shape while it is among the modes reported; NaN, whirl None, where it is
+    absent: each track is present over one contiguous span of speeds); mac (S - 1, T) is the MAC
+    of each track between neighbouring speeds (1: the same shape; NaN unless present at both)."""
 
     speeds: np.ndarray
     frequency_hz: np.ndarray
@@ -117,17 +118,28 @@ class Campbell:
     critical_speeds: tuple[CriticalSpeed, ...]
     mac: np.ndarray
 
+    def span(self, track: int) -> tuple[int, int]:
+        """The first and last speed index at which ``track`` is present."""
+        present = np.flatnonzero(np.isfinite(self.frequency_hz[:, track]))
+        return int(present[0]), int(present[-1])
+
     def to_dict(self) -> dict:
-        """speed_rpm (S); orders; tracks (K): per track its index and, per speed, frequency_hz,
-        whirl, log_dec (S) and mac (S - 1); modes (S): per speed every track in ascending
-        frequency, each {track, frequency_hz, whirl, log_dec}; critical_speeds_rpm and
-        critical_speeds (``CriticalSpeed.to_dict``, its ``track`` indexing ``tracks``)."""
-        tracks = [{"track": k, "frequency_hz": _numbers(self.frequency_hz[:, k]),
-                   "whirl": [str(w) for w in self.whirl[:, k]], "log_dec": _numbers(self.log_dec[:, k]),
+        """speed_rpm (S); orders; tracks (T): per track its index, span_rpm (its first and last
+        speed) and, per speed, frequency_hz, whirl, log_dec (S; null where it is absent) and mac
+        (S - 1); modes (S): per speed the tracks present in ascending frequency, each {track,
+        frequency_hz, whirl, log_dec}; critical_speeds_rpm and critical_speeds
+        (``CriticalSpeed.to_dict``, its ``track`` indexing ``tracks``)."""
+        def whirl(value) -> str | None:
+            return None if value is None else str(value)
+
+        tracks = [{"track": k, "span_rpm": [_rpm(self.speeds[i]) for i in self.span(k)],
+                   "frequency_hz": _numbers(self.frequency_hz[:, k]),
+                   "whirl": [whirl(w) for w in self.whirl[:, k]], "log_dec": _numbers(self.log_dec[:, k]),
                    "mac": _numbers(self.mac[:, k])} for k in range(self.frequency_hz.shape[1])]
         modes = [[{"track": int(k), "frequency_hz": _number(self.frequency_hz[s, k]),
-                   "whirl": str(self.whirl[s, k]), "log_dec": _number(self.log_dec[s, k])}
-                  for k in np.argsort(self.frequency_hz[s], kind="stable")] for s in range(self.speeds.size)]
+                   "whirl": whirl(self.whirl[s, k]), "log_dec": _number(self.log_dec[s, k])}
+                  for k in np.argsort(self.frequency_hz[s], kind="stable") if np.isfinite(self.frequency_hz[s, k])]
+                 for s in range(self.speeds.size)]
         critical = [c.to_dict() for c in self.critical_speeds]
         return {"speed_rpm": _rpms(self.speeds), "orders": [float(o) for o in self.orders],
                 "tracks": tracks, "modes": modes, "critical_speeds_rpm": [c["speed_rpm"] for c in critical],

@@ -66,7 +66,7 @@ def _campbell(args: argparse.Namespace) -> int:
     from ..analysis import campbell
 
     system = _load(args)
-    with Progress("campbell", len(args.speeds)) as progress:
+    with Progress("campbell", len(args.speeds)) as progress:  # the total: the analysis's (the search too)
         result = campbell(system, args.speeds * RPM, k=args.modes, orders=tuple(args.order or (1.0,)),
                           progress=progress.callback)
     if args.plot:
@@ -80,8 +80,9 @@ def _campbell(args: argparse.Namespace) -> int:
     print(f"{system.rotor.name}: damped natural frequencies (Hz) of each track, a mode followed by its shape "
           f"(f forward, b backward, m mixed whirl)")
     print(f"{'rev/min':>12}" + "".join(f"{f'track {k}':>11}" for k in tracks))
-    for s, rpm in enumerate(args.speeds):
-        print(f"{rpm:12.1f}" + "".join(f"{result.frequency_hz[s, k]:10.3f}{result.whirl[s, k][0]}" for k in tracks))
+    for s, rpm in enumerate(args.speeds):  # "-": the track is not among the modes at that speed
+        print(f"{rpm:12.1f}" + "".join(f"{'-':>10} " if result.whirl[s, k] is None else
+                                       f"{result.frequency_hz[s, k]:10.3f}{result.whirl[s, k][0]}" for k in tracks))
     for c in result.critical_speeds:
         print(f"critical speed {c.speed / RPM:.1f} rpm: order {c.order:g}, track {c.track}, "
               f"{c.frequency_hz:.3f} Hz, {c.whirl}")
@@ -196,7 +197,8 @@ def add_commands(sub) -> None:
                        help="the mode plotted by --plot, from 0 (default 0, the lowest)")
     campbell = command("campbell", "Campbell diagram over a speed range", _campbell,
                        "Damped natural frequencies against speed on tracks (each a mode followed by its "
-                       "shape), the whirl of each, and the critical speeds where excitation orders cross "
+                       "shape while it is among the K modes of that speed, '-' where it is not), the whirl "
+                       "of each, and the critical speeds where excitation orders cross "
                        "them, each naming its track.", sweep=True, plot="also write the diagram (PNG)")
     campbell.add_argument("--modes", type=positive_integer, default=12, metavar="K",
                           help="number of modes per speed (12)")
