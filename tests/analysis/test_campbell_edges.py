@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from conegen import analysis as an
@@ -106,7 +106,8 @@ def _reference_crossings(system, top: float, k: int, orders, count: int = 241) -
     return found
 
 
-@settings(max_examples=10, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=10, deadline=None, derandomize=True, phases=[Phase.explicit, Phase.generate],
+          suppress_health_check=[HealthCheck.too_slow])
 @given(st.data())
 def test_critical_speeds_on_a_random_family_of_rotors(data):
     """Random rotors (``_random_rotor``), 3-13 speeds up to 6000-30000 rev/min, orders among 0.5,

@@ -216,14 +216,14 @@ def _dip(points: list[Point], gaps: list[float], j: int) -> bool:
     for first in (j - 1, j):
         if first < 0 or first + 2 >= len(points):
             continue
-        x = np.array([points[first + n][0] for n in range(3)])
-        y = np.array([gaps[first + n] for n in range(3)])
-        c2, c1, c0 = np.polyfit(x - x[1], y, 2)
+        (x0, x1, x2), (y0, y1, y2) = (points[first + n][0] for n in range(3)), (gaps[first + n] for n in range(3))
+        slope = (y1 - y0) / (x1 - x0)  # Newton's form: y0 + slope (x - x0) + c2 (x - x0)(x - x1)
+        c2 = ((y2 - y1) / (x2 - x1) - slope) / (x2 - x0)
         if c2 == 0:
             continue
-        vertex = -c1 / (2 * c2)
-        inside = points[j][0] - x[1] < vertex < points[j + 1][0] - x[1]
-        if inside and (c0 + c1 * vertex + c2 * vertex**2) * gaps[j] <= 0:
+        vertex = (x0 + x1) / 2 - slope / (2 * c2)
+        if points[j][0] < vertex < points[j + 1][0] and \
+                (y0 + slope * (vertex - x0) + c2 * (vertex - x0) * (vertex - x1)) * gaps[j] <= 0:
             return True
     return False
 

@@ -15,7 +15,8 @@ from .modal import modes
 from .results import Mode
 from .roots import mac_matrix
 from .shapes import make_mode, make_modes, quarter_turn_free, residual, residuals, signed_whirl, split_pairs
-from .tolerances import CONTINUATION_MARGIN, CONTINUATION_STEP, CONTINUATION_TOL, DENSE_LIMIT, FOLLOW_STEPS, FOLLOW_TOL
+from .tolerances import (CONTINUATION_MARGIN, CONTINUATION_STEP, CONTINUATION_TOL, DENSE_LIMIT, FOLLOW_RESIDUAL,
+                         FOLLOW_STEPS, FOLLOW_TOL)
 
 
 @dataclass(frozen=True)
@@ -108,7 +109,7 @@ class Sweep:
         """The eigenpair at ``speed`` reached from (``root``, free-DOF ``vector``) of a nearby
         speed by repeated shift-invert steps of ``refine`` (quadratic convergence: until a
         step changes the root by <= FOLLOW_TOL relative, at most FOLLOW_STEPS), if it ends with a
-        backward error below CONTINUATION_TOL; else None. Cheap (a few band LUs): what the
+        backward error below FOLLOW_RESIDUAL; else None. Cheap (a few band LUs): what the
         critical-speed search evaluates. On a hysteretic system each step takes the pencil at the
         whirl of the root before it (the whirl iteration of ``modes`` within the steps)."""
         lam, X = np.array([complex(root)]), vector[:, None].astype(complex)
@@ -123,7 +124,7 @@ class Sweep:
                 break
         pencil = self._pencil(speed, lam[0], X[:, 0])
         if (pencil is None or not np.isfinite(lam[0])
-                or residual(pencil.M, pencil.C, pencil.K, lam[0], X[:, 0]) > CONTINUATION_TOL):
+                or residual(pencil.M, pencil.C, pencil.K, lam[0], X[:, 0]) > FOLLOW_RESIDUAL):
             return None
         return complex(lam[0]), X[:, 0]
 

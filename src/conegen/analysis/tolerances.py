@@ -44,5 +44,10 @@ CRITICAL_SEARCH_STEPS = 32
 #: ... halves a step where following fails at most this many times, and inserts at most this
 #: many midpoints where the frequency curve may touch the order line between two samples.
 CRITICAL_REFINEMENTS = 8
-#: A critical speed is reported only if |2 pi f - order Omega| <= this times order Omega there.
-CRITICAL_TOL = 1e-9
+#: A critical speed is reported only if |2 pi f - order Omega| <= this times order Omega there
+#: (the followed roots' noise floor, FOLLOW_RESIDUAL, is ~1e-8 relative at worst).
+CRITICAL_TOL = 1e-7
+#: ``Sweep.follow`` accepts a root with a backward error below this: the refinement's own floor
+#: on an ill-conditioned pencil (near-rigid-body modes on 1e2 N/m bearings: ~2e-8 observed, the
+#: root then steady to ~1e-8 relative) is above CONTINUATION_TOL.
+FOLLOW_RESIDUAL = 1e-7
