@@ -119,7 +119,7 @@ def _interval_criticals(sweep: Sweep, speeds: np.ndarray, tracks: list[Track], i
     free = sweep.system.free
     criticals = []
     for track in (track for track in tracks if i in track or i + 1 in track):
-        searched = [order for order in orders if _may_cross(track, i, a, b, order, b - a > width)]
+        searched = [order for order in orders if _may_cross(track, i, speeds, order, b - a > width)]
         if not searched:
             continue
         points = []
@@ -138,15 +138,18 @@ def _interval_criticals(sweep: Sweep, speeds: np.ndarray, tracks: list[Track], i
     return criticals
 
 
-def _may_cross(track: Track, i: int, a: float, b: float, order: float, wide: bool) -> bool:
-    """Whether ``track`` is searched on (a, b) for ``order``: unless present at both samples with one
-    shape (MAC >= 0.9), on one side of the line and far from it (farther than its change across
-    the interval, twice), on an interval no wider than the search step."""
+def _may_cross(track: Track, i: int, speeds: np.ndarray, order: float, wide: bool) -> bool:
+    """Whether ``track`` is searched on (speeds[i], speeds[i + 1]) for ``order``: unless present at
+    both samples with one shape (MAC >= 0.9), on one side of the line at both, on an interval no
+    wider than the search step, and no parabola through its samples (``_dip``: these two and a
+    neighbour) dips across the line inside."""
     if wide or i not in track or i + 1 not in track or mac(track[i].shape, track[i + 1].shape) < 0.9:
         return True
-    ga = abs(track[i].eigenvalue.imag) - order * a
-    gb = abs(track[i + 1].eigenvalue.imag) - order * b
-    return ga * gb <= 0 or min(abs(ga), abs(gb)) <= 2 * abs(gb - ga)
+    samples = [n for n in (i - 1, i, i + 1, i + 2) if n in track]
+    points = [(float(speeds[n]), track[n].eigenvalue, track[n].shape) for n in samples]
+    gaps = [_gap(point, order) for point in points]
+    j = samples.index(i)
+    return gaps[j] * gaps[j + 1] <= 0 or len(samples) == 2 or _dip(points, gaps, j)
 
 
 def _branch(sweep: Sweep, start: float, end: float, root: complex, vector: np.ndarray, width: float) -> list[Point]:
