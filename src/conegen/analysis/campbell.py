@@ -231,10 +231,11 @@ def _dip(points: list[Point], gaps: list[float], j: int) -> bool:
     return False
 
 
-def _refined(sweep: Sweep, left: Point, right: Point, order: float) -> Point | None:
+def _refined(sweep: Sweep, left: Point, right: Point, order: float, depth: int = 0) -> Point | None:
     """The crossing between two followed samples with gaps of opposite signs: ``bracketed_root``
-    on the root followed from the evaluation before (the left sample first); None if following
-    fails inside."""
+    on the root followed from the evaluation before (the left sample first). Where following
+    fails inside, the bracket is followed in eight steps (``_branch``) and the search repeats on
+    the step whose gaps change sign (at most CRITICAL_REFINEMENTS times); None if that fails."""
     latest = [left]
 
     def gap(speed: float) -> float:
@@ -252,6 +253,12 @@ def _refined(sweep: Sweep, left: Point, right: Point, order: float) -> Point | N
     try:
         crossing = bracketed_root(gap, left[0], right[0], xtol=1e-12 * right[0], rtol=1e-14)
     except _FollowFailed:
+        if depth == CRITICAL_REFINEMENTS:
+            return None
+        points = _branch(sweep, left[0], right[0], left[1], left[2], (right[0] - left[0]) / 8)
+        for a, b in zip(points, points[1:]):
+            if _gap(a, order) * _gap(b, order) <= 0:
+                return _refined(sweep, a, b, order, depth + 1)
         return None
     for point in (left, right, *latest[::-1]):
         if point[0] == crossing:

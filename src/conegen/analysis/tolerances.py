@@ -48,6 +48,6 @@ CRITICAL_REFINEMENTS = 8
 #: (the followed roots' noise floor, FOLLOW_RESIDUAL, is ~1e-8 relative at worst).
 CRITICAL_TOL = 1e-7
 #: ``Sweep.follow`` accepts a root with a backward error below this: the refinement's own floor
-#: on an ill-conditioned pencil (near-rigid-body modes on 1e2 N/m bearings: ~2e-8 observed, the
-#: root then steady to ~1e-8 relative) is above CONTINUATION_TOL.
-FOLLOW_RESIDUAL = 1e-7
+#: on an ill-conditioned pencil (near-rigid-body modes on 1e2 N/m bearings: up to 1.2e-7 observed,
+#: the full solve's too; the root then steady to ~1e-8 relative) is above CONTINUATION_TOL.
+FOLLOW_RESIDUAL = 1e-6
