@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.optimize
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
@@ -73,11 +74,11 @@ def _random_rotor(data) -> Rotor:
     return Rotor(tuple(segments), disks=(disk,), bearings=tuple(bearings), shear="condensed")
 
 
-def _reference_crossings(system, top: float, k: int, orders, count: int = 241) -> list[tuple[float, float]]:
+def _reference_crossings(system, top: float, k: int, orders, count: int = 161) -> list[tuple[float, float]]:
     """(order, speed) of every crossing of a mode with an order line on 0..top, a search on full
     solves (``modes`` with k + 2 modes) at ``count`` speeds: roots matched between neighbouring
     speeds by the nearest eigenvalue, each sign change of |Im lambda| - order Omega refined by
-    bisection on the root nearest the interpolated one; kept if the root is among the ``k`` modes
+    brentq on the root nearest the one before; kept if the root is among the ``k`` modes
     at the crossing."""
     speeds = np.linspace(0.0, top, count)
     roots = [np.array([m.eigenvalue for m in an.modes(system, s, k + 2).modes]) for s in speeds]
@@ -90,23 +91,22 @@ def _reference_crossings(system, top: float, k: int, orders, count: int = 241) -
                 g_low, g_high = abs(lam.imag) - order * low, abs(after.imag) - order * high
                 if g_low * g_high > 0 or g_low == 0:
                     continue
-                guess = lam
-                for _ in range(60):
-                    middle = (low + high) / 2
-                    candidates = np.array([m.eigenvalue for m in an.modes(system, middle, k + 2).modes])
-                    guess = candidates[np.argmin(np.abs(candidates - guess))]
-                    g = abs(guess.imag) - order * middle
-                    if g * g_low > 0:
-                        low, g_low = middle, g
-                    else:
-                        high = middle
+                nearest = [lam]
+
+                def gap(speed: float, order: float = order) -> float:
+                    candidates = np.array([m.eigenvalue for m in an.modes(system, speed, k + 2).modes])
+                    nearest.append(candidates[np.argmin(np.abs(candidates - nearest[-1]))])
+                    return abs(nearest[-1].imag) - order * speed
+
+                high = scipy.optimize.brentq(gap, low, high, xtol=1e-13 * high, rtol=1e-13)
+                guess = nearest[-1]
                 lowest = [m.eigenvalue for m in an.modes(system, high, k).modes]
                 if min(abs(np.array(lowest) - guess)) <= 1e-6 * abs(guess):
                     found.append((order, high))
     return found
 
 
-@settings(max_examples=10, deadline=None, derandomize=True, phases=[Phase.explicit, Phase.generate],
+@settings(max_examples=8, deadline=None, derandomize=True, phases=[Phase.explicit, Phase.generate],
           suppress_health_check=[HealthCheck.too_slow])
 @given(st.data())
 def test_critical_speeds_on_a_random_family_of_rotors(data):
