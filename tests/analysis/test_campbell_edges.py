@@ -191,3 +191,42 @@ def test_close_critical_speed_labels_do_not_overlap(monkeypatch, tmp_path):
     assert len(labels) == 2
     first, second = (t.get_window_extent() for t in labels)
     assert not first.overlaps(second)
+
+
+def _hysteretic_rotor() -> Rotor:
+    """examples/internal_damping.toml with hysteretic internal damping (eta_h = 0.01) in place of
+    the viscous one, on 8 elements."""
+    import tomllib
+
+    data = tomllib.loads((SEALS.parent / "internal_damping.toml").read_text())
+    material = data["materials"]["damped_steel"]
+    material.pop("eta_v")
+    material["eta_h"] = 0.01
+    data["shaft"][0]["elements"] = 8
+    data["disk"][0]["node"] = 4
+    data["bearing"][1]["node"] = 8
+    data.pop("unbalance")
+    from conegen.rotor.model_file import rotor_from_dict
+
+    return rotor_from_dict(data, "hysteretic.toml")
+
+
+def test_hysteretic_critical_speeds_on_their_lines_once_on_any_grid():
+    """Hysteretic internal damping (the whirl iteration per mode): on 5 and on 13 speeds over
+    0-15000 rev/min, orders 0.5, 1, 2, 3, every critical speed is on its line (1e-9), none twice,
+    and both grids give the same ones (1e-8)."""
+    system = assemble(_hysteretic_rotor())
+    orders = (0.5, 1.0, 2.0, 3.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the whirl iteration's, inside its no-root band
+        coarse = an.campbell(system, np.linspace(0.0, 15000.0, 5) * RPM, k=4, orders=orders)
+        fine = an.campbell(system, np.linspace(0.0, 15000.0, 13) * RPM, k=4, orders=orders)
+    assert len(fine.critical_speeds) >= 6
+    for result in (coarse, fine):
+        for c in result.critical_speeds:
+            assert abs(2 * math.pi * c.frequency_hz - c.order * c.speed) <= 1e-9 * c.order * c.speed, c
+        keys = [(c.order, round(c.speed, 6)) for c in result.critical_speeds]
+        assert len(set(keys)) == len(keys)
+    assert [c.order for c in coarse.critical_speeds] == [c.order for c in fine.critical_speeds]
+    for a, b in zip(coarse.critical_speeds, fine.critical_speeds):
+        assert a.speed == pytest.approx(b.speed, rel=1e-8)

@@ -187,7 +187,8 @@ def _crossings(sweep: Sweep, points: list[Point], order: float) -> list[Point]:
     """The crossings of ``order`` Omega by the followed root ``points`` (ascending speed):
     midpoints inserted where the samples may hide two crossings (``_dip``), then every sign
     change refined by ``bracketed_root`` on the root followed from the sample before."""
-    points = sorted(points, key=lambda p: p[0])
+    ordered = sorted(points, key=lambda p: p[0])  # where two branches meet, the first's sample
+    points = [p for n, p in enumerate(ordered) if n == 0 or p[0] != ordered[n - 1][0]]
     for _ in range(CRITICAL_REFINEMENTS):
         gaps = [_gap(p, order) for p in points]
         inserted = False
