@@ -212,16 +212,18 @@ def _hysteretic_rotor() -> Rotor:
 
 
 def test_hysteretic_critical_speeds_on_their_lines_once_on_any_grid():
-    """Hysteretic internal damping (the whirl iteration per mode): on 5 and on 13 speeds over
+    """Hysteretic internal damping (the whirl iteration per mode): on 7 and on 13 speeds over
     0-15000 rev/min, orders 0.5, 1, 2, 3, every critical speed is on its line (1e-9), none twice,
-    and both grids give the same ones (1e-8)."""
+    and both grids give the same ones (1e-8). The first pair (66.78 Hz backward, 66.84 Hz
+    forward: a mid-span disk, no gyroscopic split) crosses the 0.5, 2 and 3 lines with both
+    whirls, within 0.5 % of 60 x 66.8 / order rev/min; the forward 1X crossing lies in the band
+    where the law has no consistent forward root (whirl = spin) and is not reported."""
     system = assemble(_hysteretic_rotor())
     orders = (0.5, 1.0, 2.0, 3.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # the whirl iteration's, inside its no-root band
-        coarse = an.campbell(system, np.linspace(0.0, 15000.0, 5) * RPM, k=4, orders=orders)
+        coarse = an.campbell(system, np.linspace(0.0, 15000.0, 7) * RPM, k=4, orders=orders)
         fine = an.campbell(system, np.linspace(0.0, 15000.0, 13) * RPM, k=4, orders=orders)
-    assert len(fine.critical_speeds) >= 6
     for result in (coarse, fine):
         for c in result.critical_speeds:
             assert abs(2 * math.pi * c.frequency_hz - c.order * c.speed) <= 1e-9 * c.order * c.speed, c
@@ -230,3 +232,7 @@ def test_hysteretic_critical_speeds_on_their_lines_once_on_any_grid():
     assert [c.order for c in coarse.critical_speeds] == [c.order for c in fine.critical_speeds]
     for a, b in zip(coarse.critical_speeds, fine.critical_speeds):
         assert a.speed == pytest.approx(b.speed, rel=1e-8)
+    for order in (0.5, 2.0, 3.0):
+        near = {c.whirl for c in coarse.critical_speeds
+                if c.order == order and abs(c.speed / RPM - 60 * 66.8 / order) <= 5e-3 * 60 * 66.8 / order}
+        assert near == {"forward", "backward"}, (order, coarse.critical_speeds)
