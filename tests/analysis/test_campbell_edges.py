@@ -236,3 +236,22 @@ def test_hysteretic_critical_speeds_on_their_lines_once_on_any_grid():
         near = {c.whirl for c in coarse.critical_speeds
                 if c.order == order and abs(c.speed / RPM - 60 * 66.8 / order) <= 5e-3 * 60 * 66.8 / order}
         assert near == {"forward", "backward"}, (order, coarse.critical_speeds)
+
+
+def test_the_campbell_command_shows_where_tracks_are_absent(capsys, tmp_path):
+    """``conegen campbell examples/seals.toml``: the text table has "-" where a track is not among
+    the modes of a speed (a seal mode before it enters), the JSON null there, and the plot is
+    drawn (tracks over their spans)."""
+    import json
+
+    from conegen.cli.main import main
+
+    assert main(["campbell", str(SEALS), "--speeds", "0:12000:4", "--modes", "8"]) == 0
+    rows = capsys.readouterr().out.splitlines()[2:6]
+    assert len(rows[0].split()) == len(rows[-1].split()) and "-" in rows[0].split()
+    plot = tmp_path / "seals.png"
+    assert main(["campbell", str(SEALS), "--speeds", "0:12000:4", "--modes", "8", "--json", "--plot", str(plot)]) == 0
+    assert plot.read_bytes().startswith(b"\x89PNG")
+    document = json.loads(capsys.readouterr().out)
+    assert any(None in track["frequency_hz"] for track in document["tracks"])
+    assert all(len(modes) == 8 for modes in document["modes"])
