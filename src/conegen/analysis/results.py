@@ -118,21 +118,22 @@ class Campbell:
     critical_speeds: tuple[CriticalSpeed, ...]
     mac: np.ndarray
 
-    def span(self, track: int) -> tuple[int, int]:
-        """The first and last speed index at which ``track`` is present."""
+    def span(self, track: int) -> tuple[int, int] | None:
+        """The first and last speed index at which ``track`` is present (None: at none)."""
         present = np.flatnonzero(np.isfinite(self.frequency_hz[:, track]))
-        return int(present[0]), int(present[-1])
+        return (int(present[0]), int(present[-1])) if present.size else None
 
     def to_dict(self) -> dict:
         """speed_rpm (S); orders; tracks (T): per track its index, span_rpm (its first and last
-        speed) and, per speed, frequency_hz, whirl, log_dec (S; null where it is absent) and mac
+        speed; null if it is nowhere) and, per speed, frequency_hz, whirl, log_dec (S; null where it is absent) and mac
         (S - 1); modes (S): per speed the tracks present in ascending frequency, each {track,
         frequency_hz, whirl, log_dec}; critical_speeds_rpm and critical_speeds
         (``CriticalSpeed.to_dict``, its ``track`` indexing ``tracks``)."""
         def whirl(value) -> str | None:
             return None if value is None else str(value)
 
-        tracks = [{"track": k, "span_rpm": [_rpm(self.speeds[i]) for i in self.span(k)],
+        spans = [self.span(k) for k in range(self.frequency_hz.shape[1])]
+        tracks = [{"track": k, "span_rpm": None if spans[k] is None else [_rpm(self.speeds[i]) for i in spans[k]],
                    "frequency_hz": _numbers(self.frequency_hz[:, k]),
                    "whirl": [whirl(w) for w in self.whirl[:, k]], "log_dec": _numbers(self.log_dec[:, k]),
                    "mac": _numbers(self.mac[:, k])} for k in range(self.frequency_hz.shape[1])]
