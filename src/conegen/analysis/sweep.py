@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse.linalg as spla
 
 from ..rotor.pencil import Pencil
 from ..rotor.system import RotorSystem
@@ -42,9 +43,9 @@ class Sweep:
     """Modes of a rotor at many speeds (Campbell diagram, critical speeds) by continuation.
 
     At the first speed (and wherever continuation is refused) the roots come from the full
-    solve of ``modes`` (``lowest_roots``), and the roots that are not modes within the modes'
-    radius from the solver's roots (``Carried``). At a next speed the pencil is projected on the
-    span of the real and imaginary parts of the carried vectors (``keep`` = count +
+    solve of ``modes`` (``lowest_roots``), and the roots nearest 0 that are not modes within
+    the modes' radius from shift-invert (``sparse_eig``; ``Carried``). At a next speed the
+    pencil is projected on the span of the real and imaginary parts of the carried vectors (``keep`` = count +
     CONTINUATION_MARGIN modes and the non-modes; Rayleigh-Ritz: W^T M W, W^T C W, W^T K W with W
     orthonormal, solved densely); the ``keep`` Ritz modes of smallest |lambda| are carried on,
     and the ``count`` reported ones are refined on the full pencil by the shift-invert step of
@@ -92,15 +93,16 @@ class Sweep:
 
     def _solved(self, pencil: Pencil) -> Carried:
         """The full solve (``modes``'s) of the ``keep`` lowest modes, ascending |lambda|, and the
-        solver's roots that are not modes within their radius."""
+        roots nearest 0 that are not modes within their radius."""
         self.solved += 1
         M, C, K = pencil.M, pencil.C, pencil.K
         lam, X = lowest_roots(M, C, K, self.keep, self.solver, self.N, pencil=pencil)
         order = np.argsort(np.abs(lam), kind="stable")
-        if self.solver == "dense":
-            every, Y = dense_eig(M, C, K)
-        else:
+        try:  # the roots nearest 0 of every kind, by shift-invert whatever the solver (a dense
+            # eigensolve of a 400-DOF model takes 0.4 s, this 8 ms)
             every, Y = sparse_eig(M, C, K, 2 * self.keep + 10, 0.0, pencil)
+        except (spla.ArpackNoConvergence, spla.ArpackError):
+            every, Y = dense_eig(M, C, K)
         radius = np.abs(lam).max() if lam.size else np.inf
         others = _non_modes(every, M, K, radius)
         return Carried(lam[order], X[:, order], every[others], Y[:, others])
@@ -162,7 +164,8 @@ class Sweep:
         X = W @ Z
         after = np.abs(lam)
         common = min(before.size, after.size)
-        moves = [np.abs(after[:common] - before[:common]), np.abs(np.sort(np.abs(others)) - np.sort(np.abs(carried.others)))]
+        moves = [np.abs(after[:common] - before[:common]),
+                 np.abs(np.sort(np.abs(others)) - np.sort(np.abs(carried.others)))]
         drift = float(np.max(np.concatenate(moves)))
         if after.size > self.count and before[-1] - after[self.count - 1] <= 2 * drift:
             return None
