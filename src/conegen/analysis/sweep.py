@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.sparse.linalg as spla
 
 from ..rotor.pencil import Pencil
 from ..rotor.system import RotorSystem
@@ -24,8 +23,8 @@ from .tolerances import (CONTINUATION_MARGIN, CONTINUATION_STEP, CONTINUATION_TO
 class Carried:
     """What a sweep carries from one speed to the next: the ``keep`` roots that are modes
     (``is_underdamped``), ascending |lambda|, and their free-DOF vectors; and the roots that are
-    not modes (overdamped, real, rigid-body; Im >= 0) within the modes' radius, with theirs:
-    such a root may become a mode at a higher speed (a seal's damping falling with speed)."""
+    not modes (overdamped, real, rigid-body; Im >= 0) within the reported modes' radius, with
+    theirs: such a root may become a mode at a higher speed (a seal's damping falling with speed)."""
 
     roots: np.ndarray
     vectors: np.ndarray
@@ -43,8 +42,8 @@ class Sweep:
     """Modes of a rotor at many speeds (Campbell diagram, critical speeds) by continuation.
 
     At the first speed (and wherever continuation is refused) the roots come from the full
-    solve of ``modes`` (``lowest_roots``), and the roots nearest 0 that are not modes within
-    the modes' radius from shift-invert (``sparse_eig``; ``Carried``). At a next speed the
+    solve of ``modes`` (``lowest_roots``), and the roots that are not modes within the radius
+    of the ``count`` reported ones from the solver's roots (``Carried``). At a next speed the
     pencil is projected on the span of the real and imaginary parts of the carried vectors (``keep`` = count +
     CONTINUATION_MARGIN modes and the non-modes; Rayleigh-Ritz: W^T M W, W^T C W, W^T K W with W
     orthonormal, solved densely); the ``keep`` Ritz modes of smallest |lambda| are carried on,
@@ -98,14 +97,17 @@ class Sweep:
         M, C, K = pencil.M, pencil.C, pencil.K
         lam, X = lowest_roots(M, C, K, self.keep, self.solver, self.N, pencil=pencil)
         order = np.argsort(np.abs(lam), kind="stable")
-        try:  # the roots nearest 0 of every kind, by shift-invert whatever the solver (a dense
-            # eigensolve of a 400-DOF model takes 0.4 s, this 8 ms)
-            every, Y = sparse_eig(M, C, K, 2 * self.keep + 10, 0.0, pencil)
-        except (spla.ArpackNoConvergence, spla.ArpackError):
+        if self.solver == "dense":  # every root, or the nearest 0 of every kind (as lowest_roots)
             every, Y = dense_eig(M, C, K)
-        radius = np.abs(lam).max() if lam.size else np.inf
-        others = _non_modes(every, M, K, radius)
+        else:
+            every, Y = sparse_eig(M, C, K, 2 * self.keep + 10, 0.0, pencil)
+        others = _non_modes(every, M, K, self._radius(np.abs(lam)))
         return Carried(lam[order], X[:, order], every[others], Y[:, others])
+
+    def _radius(self, moduli: np.ndarray) -> float:
+        """The radius within which roots that are not modes are carried: |lambda| of the
+        ``count``-th mode (ascending ``moduli``), the roots that could enter the reported set."""
+        return float(np.sort(moduli)[min(self.count, moduli.size) - 1]) if moduli.size else np.inf
 
     def follow(self, speed: float, root: complex, vector: np.ndarray) -> tuple[complex, np.ndarray] | None:
         """The eigenpair at ``speed`` reached from (``root``, free-DOF ``vector``) of a nearby
@@ -157,7 +159,7 @@ class Sweep:
             return None
         lam = lam[np.argsort(np.abs(lam), kind="stable")[:self.keep]]
         before = np.abs(carried.roots)
-        others = every[_non_modes(every, pencil.M, pencil.K, before[-1])]
+        others = every[_non_modes(every, pencil.M, pencil.K, self._radius(before))]
         if others.size != carried.others.size:
             return None
         Z = null_vectors(Mr, Cr, Kr, np.concatenate([lam, others]))
