@@ -154,8 +154,8 @@ def _may_cross(track: Track, i: int, speeds: np.ndarray, order: float, wide: boo
 
 def _branch(sweep: Sweep, start: float, end: float, root: complex, vector: np.ndarray, width: float) -> list[Point]:
     """One root followed (``Sweep.follow``) from ``start`` towards ``end`` in steps of at most
-    ``width``, each from a linear prediction, kept when it lands on the same mode (MAC >=
-    TRACK_MAC with the step before); a failed step is halved, at most CRITICAL_REFINEMENTS times
+    ``width``, each from a linear prediction, kept when it continues the step before
+    (``_continues``); a failed step is halved, at most CRITICAL_REFINEMENTS times
     over the branch (then the branch stops where it got)."""
     points: list[Point] = [(start, complex(root), vector)]
     largest = min(abs(end - start), width) if width > 0 else abs(end - start)
@@ -169,7 +169,7 @@ def _branch(sweep: Sweep, start: float, end: float, root: complex, vector: np.nd
             before, lam_before, _ = points[-2]
             predicted = lam + (lam - lam_before) * (target - speed) / (speed - before)
         got = sweep.follow(target, predicted, x)
-        if got is None or mac(got[1], x) < TRACK_MAC:
+        if not _continues(got, lam, x):
             if halvings == CRITICAL_REFINEMENTS:
                 break
             step, halvings = step / 2, halvings + 1
@@ -177,6 +177,13 @@ def _branch(sweep: Sweep, start: float, end: float, root: complex, vector: np.nd
         points.append((target, *got))
         step = min(2 * step, largest)
     return points
+
+
+def _continues(got: tuple[complex, np.ndarray] | None, root: complex, vector: np.ndarray) -> bool:
+    """Whether a followed pair ``got`` continues (``root``, ``vector``): found, the same shape (MAC
+    >= TRACK_MAC) and on the same side of the real axis (not through a double real root, where
+    two overdamped roots meet and the pair's continuation is not defined)."""
+    return got is not None and got[0].imag * root.imag > 0 and mac(got[1], vector) >= TRACK_MAC
 
 
 def _gap(point: Point, order: float) -> float:
@@ -234,19 +241,18 @@ def _dip(points: list[Point], gaps: list[float], j: int) -> bool:
 
 def _refined(sweep: Sweep, left: Point, right: Point, order: float, depth: int = 0) -> Point | None:
     """The crossing between two followed samples with gaps of opposite signs: ``bracketed_root``
-    on the root followed from the evaluation before (the left sample first). Where following
-    fails inside, the bracket is followed in eight steps (``_branch``) and the search repeats on
+    on the root followed from the nearest sample or evaluation (``_continues``). Where following fails inside, the bracket is followed in eight steps (``_branch``) and the search repeats on
     the step whose gaps change sign (at most CRITICAL_REFINEMENTS times); None if that fails."""
-    latest = [left]
+    latest = [left, right]
 
     def gap(speed: float) -> float:
         if speed == left[0]:
             return _gap(left, order)
         if speed == right[0]:
             return _gap(right, order)
-        _, lam, x = latest[-1]
+        _, lam, x = min(latest, key=lambda point: abs(point[0] - speed))
         got = sweep.follow(speed, lam, x)
-        if got is None:
+        if not _continues(got, lam, x):
             raise _FollowFailed
         latest.append((speed, *got))
         return _gap(latest[-1], order)
@@ -261,7 +267,7 @@ def _refined(sweep: Sweep, left: Point, right: Point, order: float, depth: int =
             if _gap(a, order) * _gap(b, order) <= 0:
                 return _refined(sweep, a, b, order, depth + 1)
         return None
-    for point in (left, right, *latest[::-1]):
+    for point in latest[::-1]:
         if point[0] == crossing:
             return point
     return None
