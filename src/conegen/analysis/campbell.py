@@ -241,7 +241,8 @@ def _dip(points: list[Point], gaps: list[float], j: int) -> bool:
 
 def _refined(sweep: Sweep, left: Point, right: Point, order: float, depth: int = 0) -> Point | None:
     """The crossing between two followed samples with gaps of opposite signs: ``bracketed_root``
-    on the root followed from the nearest sample or evaluation (``_continues``). Where following fails inside, the bracket is followed in eight steps (``_branch``) and the search repeats on
+    on the root followed from the nearest sample or evaluation (``_continues``). Where following
+    fails inside, the bracket is followed in eight steps (``_branch``) and the search repeats on
     the step whose gaps change sign (at most CRITICAL_REFINEMENTS times); None if that fails."""
     latest = [left, right]
 
