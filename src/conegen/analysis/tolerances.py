@@ -51,3 +51,20 @@ CERTIFY_POINTS = 513
 DENSE_FALLBACK = 4000
 #: ... on a circle in the first gap between found roots whose radii differ by this ratio.
 CERTIFY_GAP = 1.05
+#: Campbell tracks: a track goes on to the mode of the next speed assigned to it (largest total
+#: MAC) only with a MAC at least this; below, it ends there and the mode starts a track (two
+#: different modes of one rotor have MAC ~ 0, one mode over a speed step ~ 1).
+TRACK_MAC = 0.5
+#: Critical speeds: the search follows each mode in steps of at most the sweep's speed range over
+#: this many (whatever the user's speed grid: a coarse grid is refined inside the search).
+CRITICAL_SEARCH_STEPS = 32
+#: ... halves a step where following fails at most this many times, and inserts at most this
+#: many midpoints where the frequency curve may touch the order line between two samples.
+CRITICAL_REFINEMENTS = 8
+#: A critical speed is reported only if |2 pi f - order Omega| <= this times order Omega there
+#: (the followed roots' noise floor, FOLLOW_RESIDUAL, is ~1e-8 relative at worst).
+CRITICAL_TOL = 1e-7
+#: ``Sweep.follow`` accepts a root with a backward error below this: the refinement's own floor
+#: on an ill-conditioned pencil (near-rigid-body modes on 1e2 N/m bearings: up to 1.2e-7 observed,
+#: the full solve's too; the root then steady to ~1e-8 relative) is above CONTINUATION_TOL.
+FOLLOW_RESIDUAL = 1e-6
