@@ -258,13 +258,13 @@ def test_the_campbell_command_shows_where_tracks_are_absent(capsys, tmp_path):
 
 
 def test_seal_critical_speeds_do_not_depend_on_the_speed_grid():
-    """examples/seals.toml, orders 0.5, 1, 2: its seal modes appear above 3000 rev/min, pass near
-    the real axis (two overdamped roots meeting) and rise again; on 3, 7 and 49 speeds the same
-    critical speeds (1e-9 relative), at least one per order."""
+    """examples/seals.toml, orders 0.5, 1, 2: its seal modes become modes (damping ratio below
+    1/sqrt(2)) near 6250 rev/min, below the 1X line and above the 0.5X one, so they cross neither;
+    the three 2X crossings of the bending modes are the same on 3, 7 and 49 speeds (1e-9)."""
     system = assemble(load_rotor(SEALS))
     found = [an.campbell(system, np.linspace(0.0, 12000.0, n) * RPM, k=8, orders=(0.5, 1.0, 2.0)).critical_speeds
              for n in (3, 7, 49)]
-    assert {c.order for c in found[-1]} == {0.5, 1.0, 2.0}
+    assert [(c.order, c.whirl) for c in found[-1]] == [(2.0, "backward"), (2.0, "forward"), (2.0, "backward")]
     for criticals in found[:-1]:
         assert [c.order for c in criticals] == [c.order for c in found[-1]]
         for a, b in zip(criticals, found[-1]):

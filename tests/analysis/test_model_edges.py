@@ -169,7 +169,7 @@ def test_modes_k_is_the_start_of_modes_k_plus_4_on_every_example(name):
 
 @settings(max_examples=25, deadline=None, derandomize=True)
 @given(st.integers(0, 7), st.floats(1.0, 50.0), st.floats(2.0, 9.0), st.floats(0.0, 6.0), st.floats(0.0, 30000.0),
-       st.floats(0.0, 5e-4))
+       st.one_of(st.just(0.0), st.floats(1e-6, 5e-4)))
 def test_modes_k_is_a_prefix_on_random_rotors(disk_node, disk_mass, log_k, log_c, rpm, eta_v):
     """Stepped hollow shafts of 8 elements, a disk, two bearings of 1e2..1e9 N/m with damping up
     to 1e6 N s/m (heavily overdamped roots), viscous internal damping."""

@@ -379,7 +379,8 @@ def test_a_huge_model_file_value_is_one_line_exit_2(tmp_path, capsys):
 
 def test_negative_numbers_on_the_command_line(capsys):
     """``--gravity-v -1e1`` and ``--speeds -600:600:3`` are values, not options (the CLI's
-    negative-number rule); a negative speed spins the other way: the whirl directions swap."""
+    negative-number rule); a negative speed spins the other way and whirl is relative to the spin,
+    so the labels at -600 rpm are those at 600 rpm (the orbits themselves turn the other way)."""
     result = in_process(capsys, "static", PINNED, "--gravity-v", "-1e1", "--json")
     assert result.returncode == 0 and json.loads(result.stdout)["gravity_m_s2"] == [-10.0, 0.0]
     result = in_process(capsys, "campbell", PINNED, "--speeds", "-600:600:3", "--modes", "2", "--json")
@@ -387,7 +388,7 @@ def test_negative_numbers_on_the_command_line(capsys):
     out = json.loads(result.stdout)
     assert out["speed_rpm"] == [-600.0, 0.0, 600.0]
     lower, upper = out["modes"][0], out["modes"][2]
-    assert [m["whirl"] for m in lower] == ["forward", "backward"] and [m["whirl"] for m in upper] == ["backward", "forward"]
+    assert [m["whirl"] for m in lower] == [m["whirl"] for m in upper] == ["backward", "forward"]
     # the sweep reaches -600 and 600 rpm from opposite sides: each eigenvalue to ~1e-12 relative
     assert [m["frequency_hz"] for m in lower] == pytest.approx([m["frequency_hz"] for m in upper], rel=1e-10)
 
