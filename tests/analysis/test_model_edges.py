@@ -16,7 +16,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from reference.timoshenko_pinned import whirl_frequency
 
-from conegen.analysis import modes, stability, static_deflection, unbalance_response
+from conegen.analysis import (
+    campbell,
+    modes,
+    stability,
+    static_deflection,
+    unbalance_response,
+)
 from conegen.analysis.certify import unfound_inside
 from conegen.analysis.eigen import IllConditioned, dense_eig
 from conegen.rotor.model_file import rotor_from_dict
@@ -211,17 +217,43 @@ def test_a_model_without_unbalance_has_no_response():
         unbalance_response(system_of(example("pinned_shaft.toml")), [1000.0], [10])
 
 
-def test_the_hysteretic_onset_leaks_no_warning():
+def hysteretic(eta_h: float) -> dict:
+    """examples/internal_damping.toml with hysteretic damping eta_h instead of viscous, on 8 elements."""
     data = example("internal_damping.toml")
     material = data["materials"]["damped_steel"]
     del material["eta_v"]
-    material["eta_h"] = 2e-2
+    material["eta_h"] = eta_h
+    data["shaft"][0]["elements"] = 8
+    data["disk"][0]["node"] = data["unbalance"][0]["node"] = 4
+    data["bearing"][1]["node"] = 8
+    return data
+
+
+def test_the_hysteretic_onset_is_the_band_without_a_consistent_root():
+    """eta_h / |omega - Omega| is singular where the forward whirl meets the spin: near the 1X
+    critical speed (4010 rpm) its forward mode has no consistent root over a band of about
+    2 eta_h of it. The onset is reported as that band, without a warning (the old code: a
+    located onset and RuntimeWarnings)."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        result = stability(system_of(data), np.linspace(0.0, 8000.0, 9) * RPM, 4)
-    assert result.kind == "flutter"
-    low, high = result.onset_interval or (result.onset_speed, result.onset_speed)
-    assert 3900 * RPM < low <= high < 4100 * RPM
+        result = stability(system_of(hysteretic(2e-2)), np.linspace(0.0, 8000.0, 9) * RPM, 4)
+    assert result.kind == "flutter" and result.onset_interval is not None
+    low, high = (x / RPM for x in result.onset_interval)
+    assert 3850 < low < 4010 < high < 4170 and result.onset_speed == result.onset_interval[1]
+    assert result.to_dict()["onset_interval_rpm"] == pytest.approx([low, high], rel=1e-12)
+    inside = modes(system_of(hysteretic(2e-2)), (low + high) / 2 * RPM, 4)
+    assert inside.no_consistent_root == 1 and len(inside.modes) == 3
+
+
+def test_a_hysteretic_campbell_names_the_crossing_it_cannot_resolve():
+    """The forward 1X crossing of eta_h = 1e-2 lies in the band without a consistent root: not a
+    critical speed, an unresolved crossing between the samples around the band."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = campbell(system_of(hysteretic(1e-2)), np.linspace(0.0, 8000.0, 9) * RPM, 4)
+    assert [(c.order, c.whirl) for c in result.critical_speeds] == [(1.0, "backward")]
+    assert [(u.order, u.low / RPM, u.high / RPM) for u in result.unresolved] == [
+        (1.0, pytest.approx(3000.0), pytest.approx(5000.0))]
 
 
 def test_the_log_determinant_and_the_certificate():

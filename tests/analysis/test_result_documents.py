@@ -29,7 +29,8 @@ def test_a_mode_and_a_modal_result():
                                    "damping_ratio": 0.0008,
                                    "eigenvalue": {"real": -0.5, "imag": 2 * math.pi * 100.0}}],
                         "rigid_body": ["translation along v"],
-                        "overdamped": [{"real": -3.0, "imag": 4.0, "damping_ratio": 0.6}]}
+                        "overdamped": [{"real": -3.0, "imag": 4.0, "damping_ratio": 0.6}],
+                        "no_consistent_root": 0}
 
 
 def test_non_finite_values_are_null():

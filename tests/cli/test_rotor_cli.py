@@ -78,7 +78,9 @@ def test_help_lists_the_rotor_commands():
 
 def test_campbell_json_of_the_pinned_shaft(campbell):
     out, _, result = campbell
-    assert set(out) == {"speed_rpm", "orders", "tracks", "modes", "critical_speeds_rpm", "critical_speeds"}
+    assert set(out) == {"speed_rpm", "orders", "tracks", "modes", "critical_speeds_rpm", "critical_speeds",
+                        "unresolved_crossings"}
+    assert out["unresolved_crossings"] == []
     assert out["speed_rpm"] == [0.0, 5000.0, 10000.0, 15000.0, 20000.0, 25000.0, 30000.0]
     assert len(out["modes"]) == 7
     for modes in out["modes"]:

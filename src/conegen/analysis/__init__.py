@@ -3,8 +3,9 @@ modes, Campbell diagrams with critical speeds, unbalance response, stability, st
 
 Modules, each one job: ``results`` (typed results), ``tolerances``, ``roots`` (MAC, assignment,
 root finding), ``shapes`` (whirl, normalisation, ``Mode`` records), ``eigen`` (eigensolvers),
-``modal`` (``modes``), ``sweep`` (continuation over speed), ``campbell``, ``forced`` (unbalance
-response, static deflection), ``stability``.
+``modal`` (``modes``), ``rigid`` (rigid-body motions), ``certify`` (completeness of a partial
+eigensolution), ``definite`` (definiteness of the stiffness), ``sweep`` (continuation over speed),
+``campbell``, ``forced`` (unbalance response, static deflection), ``stability``.
 """
 
 from .campbell import campbell
@@ -18,11 +19,12 @@ from .results import (
            Response,
            Stability,
            Static,
+           UnresolvedCrossing,
 )
 from .roots import mac
 from .stability import stability
 from .tolerances import ARPACK_TOL, DENSE_LIMIT, OVERDAMPED_RATIO
 
 __all__ = ["ARPACK_TOL", "DENSE_LIMIT", "OVERDAMPED_RATIO", "Campbell", "CriticalSpeed", "ModalResult",
-           "Mode", "Response", "Stability", "Static", "campbell", "mac", "modes", "stability",
+           "Mode", "Response", "Stability", "Static", "UnresolvedCrossing", "campbell", "mac", "modes", "stability",
            "static_deflection", "unbalance_response"]

@@ -11,10 +11,15 @@ import numpy as np
 from ..rotor.system import RotorSystem
 from ..units import check_speeds
 from .eigen import blas_threads
-from .results import Campbell, CriticalSpeed, Mode
+from .results import Campbell, CriticalSpeed, Mode, UnresolvedCrossing
 from .roots import assignment, bracketed_root, mac, mac_matrix
 from .sweep import Carried, Sweep
-from .tolerances import CRITICAL_REFINEMENTS, CRITICAL_SEARCH_STEPS, CRITICAL_TOL, TRACK_MAC
+from .tolerances import (
+    CRITICAL_REFINEMENTS,
+    CRITICAL_SEARCH_STEPS,
+    CRITICAL_TOL,
+    TRACK_MAC,
+)
 
 Track = dict[int, Mode]  # a track: its mode at each speed index where it is present (contiguous)
 Point = tuple[float, complex, np.ndarray]  # a followed root: speed, eigenvalue, free-DOF vector
@@ -63,9 +68,12 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
         carried.append(after)
         report(i + 1, total)
     criticals: list[CriticalSpeed] = []
+    unresolved: list[UnresolvedCrossing] = []
     if orders:
         for i in range(speeds.size - 1):
-            criticals += _interval_criticals(sweep, speeds, tracks, i, carried[i], orders)
+            found_here, missed = _interval_criticals(sweep, speeds, tracks, i, carried[i], orders)
+            criticals += found_here
+            unresolved += missed
             report(speeds.size + i + 1, total)
     S, T = speeds.size, len(tracks)
     frequency, log_dec = np.full((S, T), np.nan), np.full((S, T), np.nan)
@@ -80,7 +88,11 @@ def _campbell(system: RotorSystem, speeds: np.ndarray, k: int, orders: tuple[flo
         array.setflags(write=False)
     speeds = speeds.copy()
     speeds.setflags(write=False)
-    return Campbell(speeds, frequency, log_dec, whirl, orders, tuple(_distinct(criticals)), macs)
+    kept = _distinct(criticals)
+    unresolved += _across_gaps(tracks, speeds, orders)
+    unresolved = [u for u in unresolved  # unless a search converged on it after all (named by the track)
+                  if not any(c.order == u.order and c.track == u.track and u.low <= c.speed <= u.high for c in kept)]
+    return Campbell(speeds, frequency, log_dec, whirl, orders, tuple(kept), macs, tuple(unresolved))
 
 
 def _link(system: RotorSystem, tracks: list[Track], alive: list[int], i: int, found: tuple[Mode, ...],
@@ -112,13 +124,17 @@ def _link(system: RotorSystem, tracks: list[Track], alive: list[int], i: int, fo
 
 
 def _interval_criticals(sweep: Sweep, speeds: np.ndarray, tracks: list[Track], i: int, carried: Carried | None,
-                        orders: tuple[float, ...]) -> list[CriticalSpeed]:
-    """The critical speeds found on the interval (speeds[i], speeds[i + 1]) (``campbell``)."""
+                        orders: tuple[float, ...]) -> tuple[list[CriticalSpeed], list[UnresolvedCrossing]]:
+    """The critical speeds found on the interval (speeds[i], speeds[i + 1]) (``campbell``), and the
+    crossings its samples show (a track present at both on opposite sides of an order line) that
+    no verified critical speed of that track resolves (``UnresolvedCrossing``)."""
     a, b = float(speeds[i]), float(speeds[i + 1])
     width = (float(speeds[-1]) - float(speeds[0])) / CRITICAL_SEARCH_STEPS
     free = sweep.system.free
-    criticals = []
-    for track in (track for track in tracks if i in track or i + 1 in track):
+    criticals, unresolved = [], []
+    for t, track in enumerate(tracks):
+        if i not in track and i + 1 not in track:
+            continue
         searched = [order for order in orders if _may_cross(track, i, speeds, order, b - a > width)]
         if not searched:
             continue
@@ -131,11 +147,14 @@ def _interval_criticals(sweep: Sweep, speeds: np.ndarray, tracks: list[Track], i
         elif not points:
             points = _branch(sweep, b, a, track[i + 1].eigenvalue, track[i + 1].shape[free], width)[::-1]
         for order in searched:
-            for speed, root, vector in _crossings(sweep, points, order):
-                critical = _verified(sweep, tracks, i, a, b, carried, order, speed, root, vector)
-                if critical is not None:
-                    criticals.append(critical)
-    return criticals
+            verified = [c for c in (_verified(sweep, tracks, i, a, b, carried, order, *crossing)
+                                    for crossing in _crossings(sweep, points, order)) if c is not None]
+            criticals += verified
+            sampled = [_gap((speed, track[n].eigenvalue, None), order)
+                       for n, speed in ((i, a), (i + 1, b)) if n in track]
+            if not verified and len(sampled) == 2 and sampled[0] * sampled[1] < 0:
+                unresolved.append(UnresolvedCrossing(t, order, a, b))
+    return criticals, unresolved
 
 
 def _may_cross(track: Track, i: int, speeds: np.ndarray, order: float, wide: bool) -> bool:
@@ -293,6 +312,27 @@ def _verified(sweep: Sweep, tracks: list[Track], i: int, a: float, b: float, car
             track = max(present, key=lambda t: mac(tracks[t][side].shape, mode.shape))
             return CriticalSpeed(float(speed), order, track, abs(root.imag) / (2 * np.pi), mode.whirl)
     return None
+
+
+def _across_gaps(tracks: list[Track], speeds: np.ndarray, orders: tuple[float, ...]) -> list[UnresolvedCrossing]:
+    """Crossings hidden in a gap of a mode: a track that ends and a later one that starts with the
+    same shape (MAC >= 0.9: one mode, absent between, e.g. without a consistent root under
+    hysteretic damping), on opposite sides of an order line."""
+    found = []
+    for t, ending in enumerate(tracks):
+        end = max(ending, default=None)
+        if end is None or end == speeds.size - 1:
+            continue
+        for starting in tracks:
+            start = min(starting, default=None)
+            if start is None or start <= end + 1 or mac(ending[end].shape, starting[start].shape) < 0.9:
+                continue
+            for order in orders:
+                before = _gap((float(speeds[end]), ending[end].eigenvalue, None), order)
+                after = _gap((float(speeds[start]), starting[start].eigenvalue, None), order)
+                if before * after < 0:
+                    found.append(UnresolvedCrossing(t, order, float(speeds[end]), float(speeds[start])))
+    return found
 
 
 def _distinct(criticals: list[CriticalSpeed]) -> list[CriticalSpeed]:

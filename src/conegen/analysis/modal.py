@@ -8,7 +8,7 @@ Dh / |omega_k - Omega| and Omega KCh / |omega_k - Omega|, the mode followed by i
 shape (MAC), started from the modes without hysteretic damping, until
 |omega_{k+1} - omega_k| <= 1e-10 |omega_k| (at most 100 iterations; a mode whose
 whirl reaches the spin speed exactly, a synchronous forward whirl, has a singular
-factor and is not supported). In the rotating frame the same iteration runs on the
+factor: no consistent root, reported as such, ``hysteretic_mode``). In the rotating frame the same iteration runs on the
 rotating-frame frequency, which is the relative whirl there; the whirl labels of
 rotating-frame modes describe orbits relative to the rotor.
 """
@@ -16,7 +16,6 @@ rotating-frame modes describe orbits relative to the rotor.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import replace
 
 import numpy as np
@@ -28,6 +27,7 @@ from .eigen import (
     all_roots,
     blas_threads,
     dense_eig,
+    is_mode,
     is_overdamped,
     lowest_roots,
     refine,
@@ -85,19 +85,24 @@ def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -
     lam_all, X_all = all_roots(pencil, k, chosen, 0.0, zero_roots)
     lam, X = lowest_roots(M, C, K, k, chosen, N, pencil=pencil, found=(lam_all, X_all))
     result = make_modes(system, lam, X, speed)
+    inconsistent = 0
     if system.hysteretic:
-        result = [hysteretic_mode(system, speed, mode, chosen, frame, N) for mode in result]
-        result.sort(key=lambda m: m.frequency_hz)
+        iterated = [hysteretic_mode(system, speed, mode, chosen, frame, N) for mode in result]
+        inconsistent = sum(mode is None for mode in iterated)
+        result = sorted((mode for mode in iterated if mode is not None), key=lambda m: m.frequency_hz)
     reach = math.sqrt(2) * abs(lam[-1].imag) if lam.size else np.inf  # the range certified for k modes
     overdamped = lam_all[is_overdamped(lam_all) & (np.abs(lam_all) <= reach)]
     overdamped = tuple(complex(z) for z in overdamped[np.argsort(np.abs(overdamped), kind="stable")])
-    return ModalResult(speed, tuple(result), chosen, frame, rigid, overdamped)
+    return ModalResult(speed, tuple(result), chosen, frame, rigid, overdamped, inconsistent)
 
 
-def hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, frame: str, N) -> Mode:
-    """Fixed point on the whirl speed of one mode (module docstring). In the rotating frame the
-    signed rotating-frame frequency omega_r is the relative whirl: the fixed-frame whirl passed
-    to ``rotating_frame`` is omega_r + Omega."""
+def hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, frame: str, N) -> Mode | None:
+    """Fixed point on the whirl speed of one mode (module docstring), or None where it has no
+    consistent root: the iteration does not converge, or converges onto the spin (a synchronous
+    forward whirl, where eta_h / |omega - Omega| is singular: near its 1X crossing this law has
+    no root; ``ModalResult.no_consistent_root`` counts them). In the rotating frame the signed
+    rotating-frame frequency omega_r is the relative whirl: the fixed-frame whirl passed to
+    ``rotating_frame`` is omega_r + Omega."""
     whirl = signed_whirl(mode, system)
     reference = mode.shape[system.free]
     shift = speed if frame == "rotating" else 0.0
@@ -106,21 +111,25 @@ def hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, 
         if absolute == speed:
             absolute = speed * (1 + 1e-12) + 1e-12
         M, C, K = frame_matrices(system, speed, frame, absolute)
-        if solver == "dense":
-            lam, X = dense_eig(M, C, K)
-        else:
-            lam, X = sparse_eig(M, C, K, 12, 1j * abs(whirl))
-        lam, X = underdamped(lam, X, M, K)
-        if lam.size == 0:
-            break
-        j = int(np.argmax(mac_matrix(reference[:, None], X)[0]))
-        lam, X = refine(M, C, K, lam[j:j + 1], X[:, j:j + 1])
+        # the root moves little per iterate: two shift-invert steps from it, a full search if they leave it
+        lam, X = refine(M, C, K, np.array([mode.eigenvalue]), reference[:, None].astype(complex))
+        lam, X = refine(M, C, K, lam, X)
+        if not (mac_matrix(reference[:, None], X)[0, 0] >= 0.9 and np.all(is_mode(lam))):
+            if solver == "dense":
+                lam, X = dense_eig(M, C, K)
+            else:
+                lam, X = sparse_eig(M, C, K, 12, 1j * abs(whirl))
+            lam, X = underdamped(lam, X, M, K)
+            if lam.size == 0:
+                break
+            j = int(np.argmax(mac_matrix(reference[:, None], X)[0]))
+            lam, X = refine(M, C, K, lam[j:j + 1], X[:, j:j + 1])
         mode = make_mode(system, lam[0], X[:, 0], speed)
         reference = mode.shape[system.free]
         new = signed_whirl(mode, system)
+        if abs(new + shift - speed) <= 1e-9 * max(abs(speed), 1.0):
+            return None  # onto the spin: the singular point, no consistent root
         if abs(new - whirl) <= 1e-10 * abs(whirl):
             return mode
         whirl = new
-    warnings.warn(f"hysteretic damping: the whirl iteration did not converge at {speed!r} rad/s "
-                  f"(mode at {mode.frequency_hz:.6g} Hz)", RuntimeWarning, stacklevel=3)
-    return mode
+    return None

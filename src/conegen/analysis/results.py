@@ -80,6 +80,7 @@ class ModalResult:
     frame: str = "fixed"
     rigid_body: tuple[str, ...] = ()
     overdamped: tuple[complex, ...] = ()
+    no_consistent_root: int = 0
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -88,10 +89,12 @@ class ModalResult:
     def to_dict(self) -> dict:
         """speed_rpm, solver, frame, the modes (``Mode.to_dict``) in ascending frequency, the
         rigid-body motions left free (their zero roots are not modes) and the overdamped roots
-        (damping ratio >= 1/sqrt(2), or real) up to sqrt(2) x the highest mode's frequency."""
+        (damping ratio >= 1/sqrt(2), or real) up to sqrt(2) x the highest mode's frequency, and
+        how many of the k lowest have no consistent root (hysteretic damping at whirl = spin)."""
         return {"speed_rpm": _rpm(self.speed), "solver": str(self.solver), "frame": str(self.frame),
                 "modes": [m.to_dict() for m in self.modes], "rigid_body": list(self.rigid_body),
-                "overdamped": [{**_complex(z), "damping_ratio": _number(-z.real / abs(z))} for z in self.overdamped]}
+                "overdamped": [{**_complex(z), "damping_ratio": _number(-z.real / abs(z))} for z in self.overdamped],
+                "no_consistent_root": int(self.no_consistent_root)}
 
 
 @dataclass(frozen=True)
@@ -112,6 +115,23 @@ class CriticalSpeed:
 
 
 @dataclass(frozen=True)
+class UnresolvedCrossing:
+    """A crossing of an order line that the samples of a track show (opposite sides at two
+    neighbouring speeds, rad/s) but no converged root resolves: no consistent root exists there
+    (hysteretic internal damping where the whirl meets the spin: its law is singular), so no
+    critical speed is reported, only the interval that holds the crossing."""
+
+    track: int
+    order: float
+    low: float
+    high: float
+
+    def to_dict(self) -> dict:
+        return {"track": int(self.track), "order": float(self.order),
+                "between_rpm": [_rpm(self.low), _rpm(self.high)]}
+
+
+@dataclass(frozen=True)
 class Campbell:
     """Tracked modes over speeds: frequency_hz, log_dec, whirl (S, T), column t the track t (one
     mode followed by shape while it is among the modes reported; NaN, whirl None, where it is
@@ -125,6 +145,7 @@ class Campbell:
     orders: tuple[float, ...]
     critical_speeds: tuple[CriticalSpeed, ...]
     mac: np.ndarray
+    unresolved: tuple[UnresolvedCrossing, ...] = ()
 
     def span(self, track: int) -> tuple[int, int] | None:
         """The first and last speed index at which ``track`` is present (None: at none)."""
@@ -136,7 +157,8 @@ class Campbell:
         speed; null if it is nowhere) and, per speed, frequency_hz, whirl, log_dec (S; null where it is absent) and mac
         (S - 1); modes (S): per speed the tracks present in ascending frequency, each {track,
         frequency_hz, whirl, log_dec}; critical_speeds_rpm and critical_speeds
-        (``CriticalSpeed.to_dict``, its ``track`` indexing ``tracks``)."""
+        (``CriticalSpeed.to_dict``, its ``track`` indexing ``tracks``); unresolved_crossings
+        (``UnresolvedCrossing.to_dict``)."""
         def whirl(value) -> str | None:
             return None if value is None else str(value)
 
@@ -152,7 +174,7 @@ class Campbell:
         critical = [c.to_dict() for c in self.critical_speeds]
         return {"speed_rpm": _rpms(self.speeds), "orders": [float(o) for o in self.orders],
                 "tracks": tracks, "modes": modes, "critical_speeds_rpm": [c["speed_rpm"] for c in critical],
-                "critical_speeds": critical}
+                "critical_speeds": critical, "unresolved_crossings": [u.to_dict() for u in self.unresolved]}
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,9 @@ from .progress import Progress
 
 def _audit(args: argparse.Namespace) -> int:
     with Progress("audit", None, unit="step") as progress:  # from the imports to the files written
-        from ..audit import run_audit  # the audit (and its transcriptions) only where it runs
+        from ..audit import (
+            run_audit,  # the audit (and its transcriptions) only where it runs
+        )
         from ..audit.markdown import audit_markdown
 
         report = run_audit(with_layouts=not args.no_layouts, progress=progress.callback)

@@ -13,7 +13,15 @@ import sys
 from pathlib import Path
 
 from ..units import RPM
-from .arguments import SPEEDS_HELP, UsageError, finite, integer, png, positive_integer, speed_range
+from .arguments import (
+    SPEEDS_HELP,
+    UsageError,
+    finite,
+    integer,
+    png,
+    positive_integer,
+    speed_range,
+)
 from .progress import Progress
 
 
@@ -60,6 +68,9 @@ def _modes(args: argparse.Namespace) -> int:
     print(f"{'#':>3} {'frequency (Hz)':>15} {'whirl':>9} {'log dec':>11} {'damping ratio':>14}")
     for i, mode in enumerate(result.modes):
         print(f"{i:>3} {mode.frequency_hz:15.4f} {mode.whirl:>9} {mode.log_dec:11.4g} {mode.damping_ratio:14.4g}")
+    if result.no_consistent_root:
+        print(f"{result.no_consistent_root} of the {args.modes} lowest modes have no consistent root here (hysteretic "
+              "damping: their whirl meets the spin, where eta_h / |whirl - spin| is singular)")
     if result.rigid_body:
         print(f"rigid-body motions left free (zero roots, not listed): {', '.join(result.rigid_body)}")
     growing = [root for root in result.overdamped if root.real > 0]
@@ -96,6 +107,9 @@ def _campbell(args: argparse.Namespace) -> int:
     for c in result.critical_speeds:
         print(f"critical speed {c.speed / RPM:.1f} rpm: order {c.order:g}, track {c.track}, "
               f"{c.frequency_hz:.3f} Hz, {c.whirl}")
+    for u in result.unresolved:
+        print(f"unresolved crossing: track {u.track}, order {u.order:g}, between {u.low / RPM:.1f} and "
+              f"{u.high / RPM:.1f} rpm (no converged root there: no critical speed is reported)")
     return 0
 
 
