@@ -277,3 +277,19 @@ def test_the_log_determinant_and_the_certificate():
     withheld = order[:10][np.argmax(lam[order[:10]].imag)]
     rest = np.delete(lam, [withheld] + list(np.flatnonzero(np.abs(lam - np.conj(lam[withheld])) < 1e-9)))
     assert unfound_inside(pencil, rest, radius) == 2
+
+
+def test_the_certificate_is_not_fooled_by_roots_just_outside_its_circle():
+    """The benchmark rotor at 500 rad/s: a circle at 11188 rad/s, found roots up to 12230 and the
+    unfound from 12434 just outside turn arg f by ~26 rad per rad near the imaginary axis; the
+    9-sample grid aliased that into 'four roots missing'. Every root inside is found (dense)."""
+    from bench.rotor import make_rotor
+
+    system = assemble(make_rotor(100))
+    pencil = system.pencils.at(500.0)
+    lam, _ = dense_eig(pencil.M, pencil.C, pencil.K)
+    lam = lam[np.isfinite(lam)]
+    inside = lam[np.abs(lam) < 12300.0]
+    assert inside.size == 30 and unfound_inside(pencil, inside, 11188.0) == 0
+    withheld = (np.abs(inside) > 10100.0) & (np.abs(inside) < 11188.0)  # the pair at 10238 rad/s
+    assert withheld.sum() == 2 and unfound_inside(pencil, inside[~withheld], 11188.0) == 2

@@ -7,13 +7,13 @@ conjugation), the winding number of f around |z| = r is the number of roots insi
 that were *not* found. As f(conj z) = conj f(z), it is twice the change of arg f along the upper
 half circle over 2 pi. arg f is sampled at points r e^{i theta}, 0 <= theta <= pi, refined
 where two neighbours differ by more than CERTIFY_STEP (an unfound root near the circle turns the
-argument quickly; far roots only slowly), and the wrapped differences summed: 9 to CERTIFY_POINTS
-samples (24 on the benchmark rotors of 100 to 10,000 elements). A root missed deep inside the
+argument quickly; far roots only slowly), and the wrapped differences summed: CERTIFY_START to
+CERTIFY_POINTS samples. A root missed deep inside the
 circle (what a wrong shift does: the lowest modes lost) adds 2 pi steadily and is always
 counted; one within a sample spacing of the circle could escape the count. The radius is
-taken in the first gap (ratio of consecutive |lambda_j| of at least CERTIFY_GAP; else the widest)
-above the radius that must be covered, away from every root found and as far as possible inside
-the largest found (the unfound roots lie beyond it). Each sample is one LU (``log_determinant``).
+taken in the first gap (ratio of consecutive |lambda_j| of at least CERTIFY_GAP) above the
+radius that must be covered, away from every root found and as far as possible inside the
+largest found (the unfound roots lie beyond it). Each sample is one LU (``log_determinant``).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from ..rotor.pencil import Pencil, log_determinant
-from .tolerances import CERTIFY_GAP, CERTIFY_POINTS, CERTIFY_STEP
+from .tolerances import CERTIFY_GAP, CERTIFY_POINTS, CERTIFY_START, CERTIFY_STEP
 
 
 def certify(pencil: Pencil, roots: np.ndarray, needed: float) -> bool:
@@ -36,19 +36,20 @@ def certify(pencil: Pencil, roots: np.ndarray, needed: float) -> bool:
     sizes = np.sort(np.abs(known))
     if not math.isfinite(needed):
         return sizes.size == 2 * pencil.n
-    above = np.flatnonzero(sizes > needed)
-    if above.size < 2:
-        return False
-    candidates = above[:-1]
-    ratios = sizes[candidates + 1] / sizes[candidates]
-    if ratios.max() <= 1 + 1e-6:
-        return False
-    # the first clear gap (the unfound roots, beyond the largest found, then turn the argument
-    # least: they are farthest from the circle), else the widest
-    clear = np.flatnonzero(ratios >= CERTIFY_GAP)
-    j = int(candidates[clear[0]] if clear.size else candidates[np.argmax(ratios)])
-    radius = math.sqrt(sizes[j] * sizes[j + 1])
-    return unfound_inside(pencil, known, radius) == 0
+    radius = _radius(sizes, needed)
+    return radius is not None and unfound_inside(pencil, known, radius) == 0
+
+
+def _radius(sizes: np.ndarray, needed: float) -> float | None:
+    """A circle radius above ``needed`` in the first gap between consecutive found |lambda|
+    (``sizes``, ascending) whose ratio (from ``needed`` where it lies inside the gap) is at least
+    CERTIFY_GAP: as far inside the largest found as possible (the unfound roots lie beyond it and
+    turn the argument the less the farther they are); None if there is none below the largest."""
+    for below, above in zip(sizes[:-1], sizes[1:]):
+        low = max(below, needed)
+        if above > low * CERTIFY_GAP:
+            return math.sqrt(low * above)
+    return None
 
 
 def _conjugate_closed(roots: np.ndarray) -> np.ndarray:
@@ -62,13 +63,21 @@ def _conjugate_closed(roots: np.ndarray) -> np.ndarray:
 
 def unfound_inside(pencil: Pencil, known: np.ndarray, radius: float) -> int:
     """The number of roots of det P inside |z| = ``radius`` not in ``known`` (conjugate-closed):
-    the winding number of det P(z) / prod (z - known) (module docstring)."""
+    the winding number of det P(z) / prod (z - known) (module docstring); -1 when the samples do
+    not resolve it. A count other than 0 is recounted from a grid four times as fine before it is
+    believed: a step that turns the argument by a whole turn or more aliases (one seen: unfound
+    roots just outside the circle turning it by 26 rad per rad near the imaginary axis)."""
 
     def phase(theta: float) -> float:
         z = radius * complex(math.cos(theta), math.sin(theta))
         return float((log_determinant(pencil, z) - np.sum(np.log((z - known).astype(complex)))).imag)
 
-    thetas = list(np.linspace(0.0, math.pi, 9))
+    count = _winding(phase, CERTIFY_START)
+    return count if count == 0 else _winding(phase, 4 * CERTIFY_START - 3)
+
+
+def _winding(phase, start: int) -> int:
+    thetas = list(np.linspace(0.0, math.pi, start))
     phases = [phase(t) for t in thetas]
     total, i = 0.0, 0
     while i < len(thetas) - 1:

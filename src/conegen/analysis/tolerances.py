@@ -44,13 +44,15 @@ ROUNDING_LIMIT = 1e-5
 #: differ by at most this (rad; below pi, so that the wrapped differences add up to the change;
 #: a missing root deep inside the circle turns the argument steadily and is always counted, one
 #: within a sample spacing of the circle could escape, which the gap choice keeps unlikely) ...
-CERTIFY_STEP = 1.5707963267948966
+CERTIFY_STEP = 0.7853981633974483
 #: ... with at most this many samples on the half circle (else no proof: the solver asks for more roots).
 CERTIFY_POINTS = 513
 #: Free DOFs up to which a sparse solve that cannot be proved complete falls back to the dense one.
 DENSE_FALLBACK = 4000
-#: ... on a circle in the first gap between found roots whose radii differ by this ratio.
+#: ... on a circle in the first gap between found roots whose radii differ by this ratio, from
+#: this many equally spaced samples (22.5 degrees apart on the half circle).
 CERTIFY_GAP = 1.05
+CERTIFY_START = 9
 #: Campbell tracks: a track goes on to the mode of the next speed assigned to it (largest total
 #: MAC) only with a MAC at least this; below, it ends there and the mode starts a track (two
 #: different modes of one rotor have MAC ~ 0, one mode over a speed step ~ 1).
