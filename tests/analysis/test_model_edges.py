@@ -68,11 +68,13 @@ def test_a_fine_nodal_mesh_is_refused_not_answered_wrongly():
 
 @pytest.mark.parametrize("elements", [10000, 30000])
 def test_fine_condensed_meshes_give_the_lowest_modes(elements):
-    """The condensed form at 10,000 and 30,000 elements: mode 1 within its round-off bound
-    (1e-5; observed ~1e-7 and ~8e-7) of the closed form, by the certified sparse solver."""
+    """The condensed form at 10,000 and 30,000 elements: mode 1 within its round-off bound (1e-6
+    and 9e-6; observed ~1e-7 and ~8e-7) of the closed form, by the certified sparse solver."""
     result = modes(system_of(pinned(elements, "condensed")), 0.0, 2)
     assert result.solver == "sparse"
-    assert result.modes[0].frequency_hz == pytest.approx(pinned_exact_hz(), rel=1e-5)
+    bound = result.rounding_bounds[0]
+    assert 1e-7 < bound < 1e-5
+    assert result.modes[0].frequency_hz == pytest.approx(pinned_exact_hz(), rel=bound)
 
 
 def test_static_of_a_fine_nodal_mesh_is_refused():
@@ -293,3 +295,14 @@ def test_the_certificate_is_not_fooled_by_roots_just_outside_its_circle():
     assert inside.size == 30 and unfound_inside(pencil, inside, 11188.0) == 0
     withheld = (np.abs(inside) > 10100.0) & (np.abs(inside) < 11188.0)  # the pair at 10238 rad/s
     assert withheld.sum() == 2 and unfound_inside(pencil, inside[~withheld], 11188.0) == 2
+
+
+def test_an_undamped_free_rotor_is_stable_not_unstable_from_rest():
+    """The pinned shaft with its supports removed: four rigid motions free, undamped; the old
+    stability said 'onset at 0.0 rpm' from the rigid-body noise (log decrements of +-4.53)."""
+    data = example("pinned_shaft.toml")
+    del data["support"]
+    system = system_of(data)
+    result = stability(system, np.linspace(0.0, 3000.0, 4) * RPM, 4)
+    assert result.onset_speed is None and np.all(result.log_dec == 0.0)
+    assert len(modes(system, 0.0, 4).rigid_body) == 4

@@ -22,12 +22,13 @@ def roundtrip(document: dict) -> dict:
 def test_a_mode_and_a_modal_result():
     mode = Mode(complex(-0.5, 2 * math.pi * 100.0), 100.0, 0.0314, 0.0008, "forward", SHAPE)
     result = ModalResult(6000.0 * RPM, (mode,), "dense", rigid_body=("translation along v",),
-                         overdamped=(complex(-3.0, 4.0),))
+                         overdamped=(complex(-3.0, 4.0),), rounding_bounds=(2.5e-12,))
     document = roundtrip(result.to_dict())
     assert document == {"speed_rpm": 6000.0, "solver": "dense", "frame": "fixed",
                         "modes": [{"frequency_hz": 100.0, "whirl": "forward", "log_dec": 0.0314,
                                    "damping_ratio": 0.0008,
-                                   "eigenvalue": {"real": -0.5, "imag": 2 * math.pi * 100.0}}],
+                                   "eigenvalue": {"real": -0.5, "imag": 2 * math.pi * 100.0},
+                                   "rounding_bound": 2.5e-12}],
                         "rigid_body": ["translation along v"],
                         "overdamped": [{"real": -3.0, "imag": 4.0, "damping_ratio": 0.6}],
                         "no_consistent_root": 0}

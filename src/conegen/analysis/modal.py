@@ -31,6 +31,7 @@ from .eigen import (
     is_overdamped,
     lowest_roots,
     refine,
+    rounding_bounds,
     sparse_eig,
     underdamped,
 )
@@ -93,7 +94,10 @@ def _modes(system: RotorSystem, speed: float, k: int, solver: str, frame: str) -
     reach = math.sqrt(2) * abs(lam[-1].imag) if lam.size else np.inf  # the range certified for k modes
     overdamped = lam_all[is_overdamped(lam_all) & (np.abs(lam_all) <= reach)]
     overdamped = tuple(complex(z) for z in overdamped[np.argsort(np.abs(overdamped), kind="stable")])
-    return ModalResult(speed, tuple(result), chosen, frame, rigid, overdamped, inconsistent)
+    bounds = rounding_bounds(pencil, np.array([m.eigenvalue for m in result]),
+                             np.array([m.shape[system.free] for m in result]).T.reshape(system.free.size, -1))
+    return ModalResult(speed, tuple(result), chosen, frame, rigid, overdamped, inconsistent,
+                       tuple(float(b) for b in bounds))
 
 
 def hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, frame: str, N) -> Mode | None:

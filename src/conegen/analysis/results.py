@@ -81,6 +81,7 @@ class ModalResult:
     rigid_body: tuple[str, ...] = ()
     overdamped: tuple[complex, ...] = ()
     no_consistent_root: int = 0
+    rounding_bounds: tuple[float, ...] = ()
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -90,9 +91,13 @@ class ModalResult:
         """speed_rpm, solver, frame, the modes (``Mode.to_dict``) in ascending frequency, the
         rigid-body motions left free (their zero roots are not modes) and the overdamped roots
         (damping ratio >= 1/sqrt(2), or real) up to sqrt(2) x the highest mode's frequency, and
-        how many of the k lowest have no consistent root (hysteretic damping at whirl = spin)."""
+        how many of the k lowest have no consistent root (hysteretic damping at whirl = spin); each
+        mode with its ``rounding_bound`` (``eigen.rounding_bounds``: how far round-off of the
+        matrices could move it, relative)."""
         return {"speed_rpm": _rpm(self.speed), "solver": str(self.solver), "frame": str(self.frame),
-                "modes": [m.to_dict() for m in self.modes], "rigid_body": list(self.rigid_body),
+                "modes": [{**m.to_dict(), "rounding_bound": _number(b) if b is not None else None}
+                          for m, b in zip(self.modes, self.rounding_bounds or (None,) * len(self.modes))],
+                "rigid_body": list(self.rigid_body),
                 "overdamped": [{**_complex(z), "damping_ratio": _number(-z.real / abs(z))} for z in self.overdamped],
                 "no_consistent_root": int(self.no_consistent_root)}
 

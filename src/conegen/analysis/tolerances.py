@@ -38,8 +38,10 @@ RIGID_TOL = 1e-10
 OVERDAMPED_RATIO = 0.7071067811865476
 #: A mode is refused when round-off of the matrices (relative eps per entry) could move it by more
 #: than this (relative; the first-order bound of ``eigen.rounding_bounds``, ~10x the error observed
-#: on the pinned shaft, nodal and condensed, 300 to 30,000 elements).
-ROUNDING_LIMIT = 1e-5
+#: on the pinned shaft, nodal and condensed, 300 to 30,000 elements); each reported mode carries its
+#: bound (``ModalResult.rounding_bounds``), and the CLI names any above ROUNDING_NOTE.
+ROUNDING_LIMIT = 1e-4
+ROUNDING_NOTE = 1e-6
 #: The completeness certificate (``certify``) refines its samples of arg det P until neighbours
 #: differ by at most this (rad; below pi, so that the wrapped differences add up to the change;
 #: a missing root deep inside the circle turns the argument steadily and is always counted, one

@@ -51,6 +51,7 @@ def _plotted(path: Path) -> None:
 
 def _modes(args: argparse.Namespace) -> int:
     from ..analysis import modes
+    from ..analysis.tolerances import ROUNDING_NOTE
 
     system = _load(args)
     result = modes(system, args.speed * RPM, k=args.modes)
@@ -68,6 +69,11 @@ def _modes(args: argparse.Namespace) -> int:
     print(f"{'#':>3} {'frequency (Hz)':>15} {'whirl':>9} {'log dec':>11} {'damping ratio':>14}")
     for i, mode in enumerate(result.modes):
         print(f"{i:>3} {mode.frequency_hz:15.4f} {mode.whirl:>9} {mode.log_dec:11.4g} {mode.damping_ratio:14.4g}")
+    loose = [(i, b) for i, b in enumerate(result.rounding_bounds) if b > ROUNDING_NOTE]
+    if loose:
+        i, b = max(loose, key=lambda item: item[1])
+        print(f"round-off: {len(loose)} modes could move by more than {ROUNDING_NOTE:g} (relative), up to {b:.1e} "
+              f"(mode {i}); nodal shear coordinates on many short elements do this (shear = \"condensed\")")
     if result.no_consistent_root:
         print(f"{result.no_consistent_root} of the {args.modes} lowest modes have no consistent root here (hysteretic "
               "damping: their whirl meets the spin, where eta_h / |whirl - spin| is singular)")
