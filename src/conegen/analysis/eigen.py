@@ -250,11 +250,6 @@ def is_mode(lam: np.ndarray) -> np.ndarray:
                 & (-lam.real < OVERDAMPED_RATIO * magnitude))
 
 
-def is_underdamped(lam: np.ndarray, M=None, K=None) -> np.ndarray:
-    """``is_mode`` (the name the sweeps use; M and K are not needed)."""
-    return is_mode(lam)
-
-
 def is_overdamped(lam: np.ndarray) -> np.ndarray:
     """Finite roots with Im lambda >= 0 that are not modes and not zero: real roots and those
     damped beyond OVERDAMPED_RATIO (one of each conjugate pair)."""
@@ -270,7 +265,7 @@ def mode_order(lam: np.ndarray, count: int) -> np.ndarray:
     return candidates[order][:count]
 
 
-def underdamped(lam: np.ndarray, X: np.ndarray, M=None, K=None) -> tuple[np.ndarray, np.ndarray]:
+def underdamped(lam: np.ndarray, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The modes (``is_mode``) and their vectors, ascending damped frequency."""
     chosen = mode_order(lam, lam.size)
     return lam[chosen], X[:, chosen]

@@ -123,7 +123,7 @@ def hysteretic_mode(system: RotorSystem, speed: float, mode: Mode, solver: str, 
                 lam, X = dense_eig(M, C, K)
             else:
                 lam, X = sparse_eig(M, C, K, 12, 1j * abs(whirl))
-            lam, X = underdamped(lam, X, M, K)
+            lam, X = underdamped(lam, X)
             if lam.size == 0:
                 break
             j = int(np.argmax(mac_matrix(reference[:, None], X)[0]))

@@ -148,7 +148,7 @@ def _stability(system: RotorSystem, speeds: np.ndarray, k: int,
             return Stability(float(onset), lowest(onset, left)[1], log_dec, growth, kind)
         except _Unconverged as band:  # a speed without a consistent root: narrow to the band
             first, last = _band(margin, low, high, band.speed)
-        before, after = _side(margin, first, low), _side(margin, last, high)
+        before, after = _side(margin, first), _side(margin, last)
         if before is not None and before <= 0:  # unstable before the band: the onset is below it
             high = first
         elif after is not None and after > 0:  # stable after the band: the onset is above it
@@ -174,8 +174,8 @@ def _band(margin: Callable[[float], float], low: float, high: float, inside: flo
     return edges[0], edges[1]
 
 
-def _side(margin: Callable[[float], float], edge: float, outer: float) -> float | None:
-    """The margin just outside the band at ``edge`` (towards ``outer``), None if none there."""
+def _side(margin: Callable[[float], float], edge: float) -> float | None:
+    """The margin at a band's ``edge`` (its last consistent speed), None if it has no consistent root."""
     try:
         return margin(edge)
     except _Unconverged:

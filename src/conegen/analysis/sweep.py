@@ -13,7 +13,7 @@ from ..rotor.system import RotorSystem
 from .eigen import (
     all_roots,
     dense_eigvals,
-    is_underdamped,
+    is_mode,
     lowest_roots,
     mode_order,
     null_vectors,
@@ -46,7 +46,7 @@ from .tolerances import (
 @dataclass(frozen=True)
 class Carried:
     """What a sweep carries from one speed to the next: the ``keep`` roots that are modes
-    (``is_underdamped``), in the order of ``mode_order`` (damped frequency), and their free-DOF
+    (``is_mode``), in the order of ``mode_order`` (damped frequency), and their free-DOF
     vectors; and the roots that are
     not modes (overdamped, real, rigid-body; Im >= 0) within the reported modes' radius, with
     theirs: such a root may become a mode at a higher speed (a seal's damping falling with speed)."""
@@ -124,7 +124,7 @@ class Sweep:
         zero_roots = zero_root_count(self.system, speed, free_motions(self.system, speed)[0])
         every, Y = all_roots(pencil, self.keep, self.solver, 0.0, zero_roots)
         lam, X = lowest_roots(M, C, K, self.keep, self.solver, self.N, pencil=pencil, found=(every, Y))
-        others = _non_modes(every, M, K, self._radius(lam))
+        others = _non_modes(every, self._radius(lam))
         return Carried(lam, X, every[others], Y[:, others])
 
     def _radius(self, modes_in_order: np.ndarray) -> float:
@@ -184,7 +184,7 @@ class Sweep:
         if lam.size < min(self.keep, carried.roots.size):
             return None
         before = carried.roots.imag
-        others = every[_non_modes(every, pencil.M, pencil.K, self._radius(lam))]
+        others = every[_non_modes(every, self._radius(lam))]
         if others.size != carried.others.size:
             return None
         Z = null_vectors(Mr, Cr, Kr, np.concatenate([lam, others]))
@@ -204,7 +204,7 @@ class Sweep:
         if np.max(residuals(pencil.M, pencil.C, pencil.K, refined, vectors), initial=0.0) > CONTINUATION_TOL:
             return None
         reported = refine.size - others.size
-        if np.any(is_underdamped(refined[reported:], pencil.M, pencil.K)):
+        if np.any(is_mode(refined[reported:])):
             return None
         close = np.abs(refined[:, None] - refined[None, :]) <= 1e-8 * np.abs(refined)[:, None]
         np.fill_diagonal(close, False)
@@ -218,9 +218,9 @@ class Sweep:
         return Carried(lam[order], X[:, order], refined[reported:], vectors[:, reported:])
 
 
-def _non_modes(lam: np.ndarray, M, K, radius: float) -> np.ndarray:
-    """Where ``lam`` holds a root that is not a mode (``is_underdamped`` false; one of a conjugate
+def _non_modes(lam: np.ndarray, radius: float) -> np.ndarray:
+    """Where ``lam`` holds a root that is not a mode (``is_mode`` false; one of a conjugate
     pair: Im >= 0 to rounding) with |lambda| <= ``radius``."""
     with np.errstate(all="ignore"):
-        return (np.isfinite(lam) & ~is_underdamped(lam, M, K) & (lam.imag >= -1e-9 * np.abs(lam))
+        return (np.isfinite(lam) & ~is_mode(lam) & (lam.imag >= -1e-9 * np.abs(lam))
                 & (np.abs(lam) <= radius))

@@ -122,8 +122,7 @@ class Pencil:
 
     def factor(self, s: complex) -> Callable[[np.ndarray], np.ndarray]:
         """x = P(s)^-1 b (b of shape (n,) or (n, r)); real arithmetic for a real s.
-        ``np.linalg.LinAlgError`` when P(s) is exactly singular; a banded solver also carries
-        ``pivots``, the diagonal u_ii of its LU (``pivot_ratio``)."""
+        ``np.linalg.LinAlgError`` when P(s) is exactly singular."""
         real = complex(s).imag == 0
         s = complex(s).real if real else complex(s)
         if not self.banded:
@@ -149,18 +148,7 @@ class Pencil:
             if real and np.iscomplexobj(b):
                 return trs(lu, lower, upper, b.real, pivots)[0] + 1j * trs(lu, lower, upper, b.imag, pivots)[0]
             return trs(lu, lower, upper, b, pivots)[0]
-        solve.pivots = lu[lower + upper]
         return solve
-
-
-def pivot_ratio(solve: Callable[[np.ndarray], np.ndarray]) -> float:
-    """min |u_ii| / max |u_ii| of a banded ``Pencil.factor``'s LU (1 for SuperLU): ~eps when
-    P(s) is singular to working precision (K of a free rotor)."""
-    pivots = getattr(solve, "pivots", None)
-    if pivots is None:
-        return 1.0
-    diagonal = np.abs(pivots)
-    return float(diagonal.min() / diagonal.max()) if diagonal.max() > 0 else 0.0
 
 
 @dataclass(frozen=True)
