@@ -61,6 +61,7 @@ from .tolerances import (
     DENSE_LIMIT,
     OVERDAMPED_RATIO,
     ROUNDING_LIMIT,
+    SELECTION_MARGIN,
 )
 
 _CONTROLLER: list = []
@@ -320,13 +321,14 @@ def lowest_roots(M, C, K, count: int, solver: str, N, sigma: complex = 0.0,
                  found: tuple[np.ndarray, np.ndarray] | None = None):
     """The ``count`` modes of lowest damped frequency (``mode_order``) among ``all_roots`` (or
     ``found``, its result) and their free-DOF vectors, refined, in that order, checked for
-    round-off (``check_rounding``). ``pencil``: the pencil of M, C, K when the caller has it."""
+    round-off (``check_rounding``): the first count + SELECTION_MARGIN are refined and the
+    ``count`` chosen among the refined roots. ``pencil``: the pencil of M, C, K when the caller has it."""
     pencil = pencil if pencil is not None else Pencil.of(M, C, K)
     lam, X = found if found is not None else all_roots(pencil, count, solver, sigma, zero_roots)
-    chosen = mode_order(lam, count)
-    lam, X = refine(M, C, K, lam[chosen], X[:, chosen], pencil)
-    order = np.argsort(lam.imag, kind="stable")
-    lam, X = lam[order], X[:, order]
+    candidates = mode_order(lam, count + SELECTION_MARGIN)
+    lam, X = refine(M, C, K, lam[candidates], X[:, candidates], pencil)
+    chosen = mode_order(lam, count)  # on the refined roots: a class or an order may change there
+    lam, X = lam[chosen], X[:, chosen]
     check_rounding(pencil, lam, X)
     X = split_pairs(lam, X, M, C, K, N)
     return lam, X

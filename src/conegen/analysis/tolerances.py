@@ -72,3 +72,8 @@ CRITICAL_TOL = 1e-7
 #: on an ill-conditioned pencil (near-rigid-body modes on 1e2 N/m bearings: up to 1.2e-7 observed,
 #: the full solve's too; the root then steady to ~1e-8 relative) is above CONTINUATION_TOL.
 FOLLOW_RESIDUAL = 1e-6
+#: Modes refined beyond the k reported before the k are chosen: refinement can move a root across
+#: the overdamped ratio or past a near-equal neighbour (seen: a near-double root at 500 Hz on
+#: 1e6 N s/m bearings, 1.4e-6 apart, and a mode at a damping ratio of 0.7071), so the choice and
+#: the order are made on refined roots, and --modes K stays the start of --modes K + 4.
+SELECTION_MARGIN = 4
