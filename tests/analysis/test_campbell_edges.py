@@ -106,7 +106,7 @@ def _reference_crossings(system, top: float, k: int, orders, count: int = 161) -
     return found
 
 
-@settings(max_examples=8, deadline=None, derandomize=True, phases=[Phase.explicit, Phase.generate],
+@settings(max_examples=8, deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
           suppress_health_check=[HealthCheck.too_slow])
 @given(st.data())
 def test_critical_speeds_on_a_random_family_of_rotors(data):

@@ -175,7 +175,7 @@ def test_modes_k_is_the_start_of_modes_k_plus_4_on_every_example(name):
         assert np.allclose(few.frequency_hz, more.frequency_hz[:4], rtol=1e-9, atol=0)
 
 
-@settings(max_examples=25, deadline=None, derandomize=True)
+@settings(max_examples=25, deadline=None, derandomize=True, database=None)
 @given(st.integers(0, 7), st.floats(1.0, 50.0), st.floats(2.0, 9.0), st.floats(0.0, 6.0), st.floats(0.0, 30000.0),
        st.one_of(st.just(0.0), st.floats(1e-6, 5e-4)))
 def test_modes_k_is_a_prefix_on_random_rotors(disk_node, disk_mass, log_k, log_c, rpm, eta_v):
